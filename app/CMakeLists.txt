@@ -1,0 +1,5 @@
+add_library(chuteflow_app STATIC full_case.cpp check.cpp geometry.cpp)
+target_link_libraries(chuteflow_app PUBLIC chuteflow_core chuteflow_dem chuteflow_sh chuteflow_compare CLI11::CLI11)
+add_executable(chuteflow main.cpp)
+set_target_properties(chuteflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(chuteflow PRIVATE chuteflow_app)

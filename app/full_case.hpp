@@ -1,0 +1,26 @@
+#pragma once
+// A case with every solver section read: what each command of the CLI works on.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/case.hpp"
+#include "core/grid.hpp"
+#include "dem/settings.hpp"
+#include "savage_hutter/settings.hpp"
+
+namespace cf::app {
+
+struct FullCase {
+  Case base;
+  dem::Settings dem;
+  sh::Settings sh;
+};
+
+// CASE empty: the embedded default case. Throws InputError on bad input.
+FullCase load_case(const std::string& case_path, const std::vector<std::string>& overrides);
+// Read every solver section of an already parsed case (e.g. one stored in an output file).
+FullCase complete_case(Case c);
+Grid sh_grid(const FullCase& fc);
+
+}  // namespace cf::app

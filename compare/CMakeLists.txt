@@ -1,0 +1,2 @@
+add_library(chuteflow_compare INTERFACE)
+target_link_libraries(chuteflow_compare INTERFACE chuteflow_core)

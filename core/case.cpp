@@ -1,0 +1,280 @@
+#include "core/case.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/section_reader.hpp"
+
+namespace cf::embedded {
+std::string_view default_case_toml();
+}
+
+namespace cf {
+
+std::string_view default_case_text() { return embedded::default_case_toml(); }
+
+ProfileDefaults table1_defaults(double inclination_deg) {
+  // Table 1 (mm). At other angles: the 40° radius, the same run-out and total length 1915 mm,
+  // and the cap the same distance upstream of the arc as in Table 1.
+  if (std::abs(inclination_deg - 40.0) < 1e-9) return {0.9335, 0.1465, 0.835, 0.3095};
+  if (std::abs(inclination_deg - 45.0) < 1e-9) return {0.936, 0.144, 0.835, 0.312};
+  const double radius40 = 0.1465 / deg_to_rad(40.0);
+  const double l2 = radius40 * deg_to_rad(inclination_deg);
+  const double l3 = 0.835;
+  const double l1 = 1.915 - l3 - l2;
+  return {l1, l2, l3, l1 - 0.624};
+}
+
+namespace {
+
+void apply_override(Case& c, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}': expected key=value, e.g. --set dem.time_step=2e-5", assignment));
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  TomlValue value;
+  try {
+    std::istringstream is("v = " + text);
+    value = toml::parse<toml::discard_comments, std::map, std::vector>(is, "--set").as_table().at("v");
+  } catch (const std::exception&) {
+    value = TomlValue(text);  // bare words are strings: --set dem.contact=hertz_mindlin
+  }
+  std::vector<std::string> path;
+  std::string part;
+  std::istringstream ks(key);
+  while (std::getline(ks, part, '.')) {
+    if (part.empty()) throw InputError(fmt::format("--set '{}': empty key component", assignment));
+    path.push_back(part);
+  }
+  TomlValue* node = &c.raw;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    auto& table = node->as_table();
+    auto& child = table[path[i]];
+    if (child.is_uninitialized()) child = TomlTable{};
+    if (!child.is_table()) throw InputError(fmt::format("--set {}: '{}' is a value, not a section", key, path[i]));
+    node = &child;
+  }
+  node->as_table()[path.back()] = value;
+  c.overridden.push_back(key);
+}
+
+void read_chute(Case& c) {
+  SectionReader r(c, "chute");
+  auto& p = c.chute;
+  const std::string shape = r.get_choice("shape", "profile", {"profile", "plane"});
+  p.shape = shape == "plane" ? ChuteShape::plane : ChuteShape::profile;
+  p.inclination_deg =
+      r.get_double("inclination_deg", 40.0,
+                   p.shape == ChuteShape::plane ? Range::closed(0.0, 89.0) : Range::open_closed(0.0, 89.0), "degrees");
+  const ProfileDefaults d = table1_defaults(p.inclination_deg);
+  if (p.shape == ChuteShape::plane) {
+    p.upper_length = r.get_double("length", 2.0, Range::positive(), "m");
+    p.transition_length = 0.0;
+    p.runout_length = 0.0;
+  } else {
+    p.upper_length = r.get_double("upper_length", d.upper_length, Range::positive(), "m");
+    p.transition_length = r.get_double("transition_length", d.transition_length, Range::non_negative(), "m");
+    p.runout_length = r.get_double("runout_length", d.runout_length, Range::non_negative(), "m");
+  }
+  p.width = r.get_double("width", 1.1, Range::positive(), "m");
+  p.side_walls = r.get_bool("side_walls", true);
+  r.finish();
+}
+
+void read_release(Case& c) {
+  SectionReader r(c, "release");
+  auto& p = c.release;
+  const ProfileDefaults d = table1_defaults(c.chute.inclination_deg);
+  p.kind = r.get_choice("kind", "cap", {"cap", "particles"}) == "cap" ? ReleaseKind::cap : ReleaseKind::particles;
+  c.cap.position = r.get_double("cap_position", c.chute.shape == ChuteShape::plane ? 0.3 : d.cap_position,
+                                Range::non_negative(), "m along the incline from the top edge");
+  c.cap.radius = r.get_double("cap_radius", 0.1, Range::positive(), "m");
+  p.lift_speed = r.get_double_or_word("lift_speed", std::nullopt, "instant", Range::positive());
+  p.particles = r.get_int("particles", 0, 0, 100'000'000);
+  p.fill_solid_fraction = r.get_double("fill_solid_fraction", 0.6, Range::open(0.0, 0.74), "solid fraction");
+  p.seed = r.get_int("seed", 1, 0);
+  const std::string file = r.get_string("particles_file", "");
+  if (!file.empty()) {
+    std::filesystem::path f(file);
+    if (f.is_relative() && c.source.front() != '<') f = std::filesystem::path(c.source).parent_path() / f;
+    p.particles_file = f;
+  }
+  if (p.kind == ReleaseKind::particles && p.particles_file.empty())
+    r.fail("particles_file", "required when release.kind = \"particles\": a CSV file x,y,z,vx,vy,vz,wx,wy,wz,diameter");
+  if (p.kind == ReleaseKind::cap) {
+    const double lo = c.cap.position - c.cap.radius, hi = c.cap.position + c.cap.radius;
+    if (c.cap.radius > 0.5 * c.chute.width)
+      r.fail("cap_radius", fmt::format("the cap must fit across the chute (width {} m)", c.chute.width));
+    if (lo < 0.0 || hi > c.chute.upper_length)
+      r.fail("cap_position",
+             fmt::format("the cap (radius {} m) must lie on the incline, s in [0, {}] m; it spans [{}, {}] m",
+                         c.cap.radius, c.chute.upper_length, lo, hi));
+  }
+  r.finish();
+}
+
+void read_dam(Case& c) {
+  auto& table = c.raw.as_table();
+  c.dam.present = table.count("dam") > 0;
+  if (!c.dam.present) return;
+  SectionReader r(c, "dam");
+  auto& p = c.dam;
+  p.position = r.get_double("position", 0.65, Range::non_negative(), "m along the incline from the top edge");
+  p.height = r.get_double("height", 0.08, Range::positive(), "m");
+  p.width = r.get_double("width", 0.16, Range::positive(), "m");
+  p.thickness = r.get_double("thickness", 0.01, Range::positive(), "m");
+  if (p.position + p.thickness > c.chute.upper_length)
+    r.fail("position",
+           fmt::format("the dam must stand on the incline: position + thickness <= {} m", c.chute.upper_length));
+  if (p.width > c.chute.width) r.fail("width", fmt::format("must not exceed the chute width {} m", c.chute.width));
+  if (c.release.kind == ReleaseKind::cap) {
+    const double lo = c.cap.position - c.cap.radius, hi = c.cap.position + c.cap.radius;
+    if (p.position < hi && p.position + p.thickness > lo)
+      r.fail("position", fmt::format("the dam [{}, {}] m overlaps the cap [{}, {}] m", p.position,
+                                     p.position + p.thickness, lo, hi));
+  }
+  r.finish();
+}
+
+void read_material(Case& c) {
+  SectionReader r(c, "material");
+  auto& p = c.material;
+  p.density = r.get_double("density", 2900.0, Range::positive(), "kg/m3");
+  p.diameter_min = r.get_double("diameter_min", 0.004, Range::positive(), "m");
+  p.diameter_max = r.get_double("diameter_max", 0.006, Range::positive(), "m");
+  if (p.diameter_min > p.diameter_max)
+    r.fail("diameter_min", fmt::format("must not exceed material.diameter_max = {} m", p.diameter_max));
+  p.internal_friction_deg = r.get_double("internal_friction_deg", 35.0, Range::open(0.0, 90.0), "degrees");
+  p.basal_friction_deg = r.get_double("basal_friction_deg", 25.0, Range::closed(0.0, 90.0), "degrees");
+  if (p.basal_friction_deg > p.internal_friction_deg)
+    r.fail("basal_friction_deg", fmt::format("delta must not exceed the internal friction angle phi = {} degrees "
+                                             "(the Savage-Hutter earth pressure needs delta <= phi)",
+                                             p.internal_friction_deg));
+  p.restitution = r.get_double("restitution", 0.75, Range::open_closed(0.0, 1.0));
+  p.bulk_solid_fraction = r.get_double("bulk_solid_fraction", 0.6, Range::open_closed(0.0, 0.74));
+  r.finish();
+}
+
+void read_output(Case& c) {
+  SectionReader r(c, "output");
+  auto& p = c.output;
+  p.end_time = r.get_double("end_time", 8.2, Range::positive(), "s");
+  p.interval = r.get_double("interval", 0.02, Range::positive(), "s");
+  p.snapshot_times = r.get_doubles("snapshot_times", {0.28, 0.56, 0.84, 1.8, 8.2}, Range::non_negative());
+  p.retained_length = r.get_double("retained_length", 0.3, Range::positive(), "m");
+  p.rest_speed = r.get_double("rest_speed", 0.02, Range::positive(), "m/s");
+  p.checkpoint_interval = r.get_double("checkpoint_interval", 300.0, Range::positive(), "s of wall time");
+  p.vtk = r.get_bool("vtk", false);
+  r.finish();
+}
+
+Case read_case(TomlValue raw, std::string source, const std::vector<std::string>& overrides) {
+  Case c;
+  c.source = std::move(source);
+  c.raw = std::move(raw);
+  c.resolved = TomlTable{};
+  for (const auto& o : overrides) apply_override(c, o);
+  static const std::vector<std::string> sections = {"chute",  "release", "dam", "material",
+                                                    "output", "dem",     "sh",  "compare"};
+  for (const auto& [k, v] : c.raw.as_table()) {
+    if (v.is_table() && std::find(sections.begin(), sections.end(), k) == sections.end())
+      throw InputError(
+          fmt::format("{}: unknown section [{}]; sections are [chute], [release], [dam], [material], "
+                      "[output], [dem], [sh], [compare]",
+                      c.source, k));
+  }
+  SectionReader top(c, "");
+  c.name = top.get_string("name", "unnamed");
+  c.description = top.get_string("description", "");
+  top.finish();
+  read_chute(c);
+  read_release(c);
+  read_dam(c);
+  read_material(c);
+  read_output(c);
+  return c;
+}
+
+}  // namespace
+
+Case read_case_text(std::string_view text, std::string source, const std::vector<std::string>& overrides) {
+  TomlValue raw;
+  try {
+    std::istringstream is{std::string(text)};
+    raw = toml::parse<toml::discard_comments, std::map, std::vector>(is, source);
+  } catch (const toml::syntax_error& e) {
+    throw InputError(fmt::format("{}: not valid TOML:\n{}", source, e.what()));
+  }
+  return read_case(std::move(raw), std::move(source), overrides);
+}
+
+Case read_case_file(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the case file", path.string()));
+  std::ostringstream os;
+  os << in.rdbuf();
+  return read_case_text(os.str(), path.string(), overrides);
+}
+
+Case default_case(const std::vector<std::string>& overrides) {
+  return read_case_text(default_case_text(), "<embedded default case cases/chiou40_P1_h80.toml>", overrides);
+}
+
+std::vector<double> Case::output_times() const {
+  std::vector<double> t;
+  const double T = output.end_time;
+  const long n = static_cast<long>(std::floor(T / output.interval + 1e-9));
+  for (long i = 0; i <= n; ++i) t.push_back(static_cast<double>(i) * output.interval);
+  for (double s : output.snapshot_times)
+    if (s <= T) t.push_back(s);
+  t.push_back(T);
+  std::sort(t.begin(), t.end());
+  std::vector<double> out;
+  for (double x : t)
+    if (out.empty() || x - out.back() > 1e-9) out.push_back(x);
+  return out;
+}
+
+std::string Case::resolved_text() const {
+  std::ostringstream os;
+  // No line wrapping; 15 significant digits reproduce every decimal a case file holds.
+  os << toml::format(resolved, std::numeric_limits<std::size_t>::max(), 15);
+  return os.str();
+}
+
+double mean_particle_volume(const MaterialParams& m) {
+  // E[d^3] for d uniform in [a, b] is (b^4 - a^4) / (4 (b - a)).
+  const double a = m.diameter_min, b = m.diameter_max;
+  const double d3 = b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
+  return std::numbers::pi / 6.0 * d3;
+}
+
+double released_particle_estimate(const Case& c) {
+  if (c.release.particles > 0) return static_cast<double>(c.release.particles);
+  const double cap_volume = 2.0 / 3.0 * std::numbers::pi * std::pow(c.cap.radius, 3);
+  return cap_volume * c.release.fill_solid_fraction / mean_particle_volume(c.material);
+}
+
+double released_mass_estimate(const Case& c) {
+  return released_particle_estimate(c) * mean_particle_volume(c.material) * c.material.density;
+}
+
+double released_bulk_volume(const Case& c) {
+  return released_mass_estimate(c) / (c.material.density * c.material.bulk_solid_fraction);
+}
+
+bool in_retained_region(const Case& c, double s, double y) {
+  if (!c.dam.present) return false;
+  const double face = c.dam.position;
+  return s <= face && s >= face - c.output.retained_length && std::abs(y) <= 0.5 * c.dam.width + 2.0 * c.dam.height;
+}
+
+}  // namespace cf

@@ -1,0 +1,56 @@
+#include "core/geometry_output.hpp"
+
+#include "core/netcdf.hpp"
+
+namespace cf {
+
+signed char dam_mask_cell(const Chute& chute, const Grid& g, double s, double y) {
+  // A cell belongs to the dam when the footprint covers any of it (above round-off), so a
+  // dam thinner than a cell is never lost on a coarse grid.
+  return chute.dam_cover(s - 0.5 * g.ds, s + 0.5 * g.ds, y - 0.5 * g.dy, y + 0.5 * g.dy) > 1e-9 ? 1 : 0;
+}
+
+void write_geometry(const Case& c, const Grid& grid, const std::filesystem::path& path) {
+  const Chute chute = c.chute_geometry();
+  nc::Writer w(path);
+  w.dim("s", grid.ns());
+  w.dim("y", grid.ny());
+  const int vs =
+      w.var({"s", NC_DOUBLE, {"s"}, "m", "arc length along the chute profile from the top edge", "", {}, false});
+  const int vy = w.var({"y", NC_DOUBLE, {"y"}, "m", "cross-slope coordinate from the centre line", "", {}, false});
+  const int vX =
+      w.var({"X", NC_DOUBLE, {"s"}, "m", "lab X (horizontal, downslope) of the chute surface", "", {}, false});
+  const int vZ = w.var({"Z", NC_DOUBLE, {"s"}, "m", "lab Z (vertical, up) of the chute surface", "", {}, false});
+  const int vzeta = w.var({"zeta", NC_DOUBLE, {"s"}, "rad", "inclination of the chute surface", "", {}, false});
+  const int vkappa = w.var({"kappa", NC_DOUBLE, {"s"}, "m-1", "curvature of the profile, -dzeta/ds", "", {}, false});
+  const int vmask =
+      w.var({"dam_mask", NC_BYTE, {"y", "s"}, "1", "1 where the dam covers any part of the cell", "", {}, true});
+  w.att(vs, "axis", "X");
+  w.att(vy, "axis", "Y");
+  w.att(vmask, "flag_values", "0, 1");
+  w.att(vmask, "flag_meanings", "open dam");
+  w.standard_attributes(c, "chuteflow chute geometry");
+  w.att("inclination_deg", c.chute.inclination_deg);
+  w.att("transition_radius", chute.radius());
+  w.end_define();
+  std::vector<double> X, Z, zeta, kappa;
+  for (double s : grid.s) {
+    X.push_back(chute.X(s));
+    Z.push_back(chute.Z(s));
+    zeta.push_back(chute.zeta(s));
+    kappa.push_back(chute.kappa(s));
+  }
+  std::vector<signed char> mask;
+  for (double y : grid.y)
+    for (double s : grid.s) mask.push_back(dam_mask_cell(chute, grid, s, y));
+  w.put(vs, grid.s.data());
+  w.put(vy, grid.y.data());
+  w.put(vX, X.data());
+  w.put(vZ, Z.data());
+  w.put(vzeta, zeta.data());
+  w.put(vkappa, kappa.data());
+  w.put(vmask, mask.data());
+  w.commit();
+}
+
+}  // namespace cf

@@ -1,0 +1,233 @@
+#include "core/section_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/case.hpp"
+#include "core/error.hpp"
+
+namespace cf {
+
+bool Range::contains(double x) const {
+  if (!std::isfinite(x)) return false;
+  const bool lo = min_inclusive ? x >= min : x > min;
+  const bool hi = max_inclusive ? x <= max : x < max;
+  return lo && hi;
+}
+
+std::string Range::describe() const {
+  const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
+  if (has_min && has_max)
+    return fmt::format("a number in {}{}, {}{}", min_inclusive ? "[" : "(", min, max, max_inclusive ? "]" : ")");
+  if (has_min) return fmt::format("a number {} {}", min_inclusive ? ">=" : ">", min);
+  if (has_max) return fmt::format("a number {} {}", max_inclusive ? "<=" : "<", max);
+  return "a finite number";
+}
+
+SectionReader::SectionReader(Case& c, std::string section) : case_(c), section_(std::move(section)) {
+  if (!section_.empty()) {
+    auto& raw = case_.raw.as_table();
+    auto it = raw.find(section_);
+    if (it != raw.end() && !it->second.is_table())
+      throw InputError(fmt::format("{}: '{}' must be a table ([{}]), not a value", case_.source, section_, section_));
+  }
+}
+
+std::string SectionReader::where(std::string_view key) const {
+  const std::string full = section_.empty() ? std::string(key) : section_ + "." + std::string(key);
+  const bool from_set = std::find(case_.overridden.begin(), case_.overridden.end(), full) != case_.overridden.end();
+  if (from_set) return fmt::format("--set {} (case {})", full, case_.source);
+  return fmt::format("{}: key {}", case_.source, full);
+}
+
+const TomlValue* SectionReader::find(std::string_view key) const {
+  const TomlTable* table = &case_.raw.as_table();
+  if (!section_.empty()) {
+    auto it = table->find(section_);
+    if (it == table->end()) return nullptr;
+    table = &it->second.as_table();
+  }
+  auto it = table->find(std::string(key));
+  return it == table->end() ? nullptr : &it->second;
+}
+
+bool SectionReader::has(std::string_view key) const { return find(key) != nullptr; }
+
+void SectionReader::record(std::string_view key, TomlValue value) {
+  read_.insert(std::string(key));
+  TomlTable* table = &case_.resolved.as_table();
+  if (!section_.empty()) {
+    auto& sub = (*table)[section_];
+    if (!sub.is_table()) sub = TomlTable{};
+    table = &sub.as_table();
+  }
+  (*table)[std::string(key)] = std::move(value);
+}
+
+std::string SectionReader::value_text(std::string_view key) const {
+  const TomlValue* v = find(key);
+  if (!v) return "(missing)";
+  std::ostringstream os;
+  os << *v;
+  return os.str();
+}
+
+void SectionReader::fail(std::string_view key, std::string_view message) const {
+  throw InputError(fmt::format("{} = {}: {}", where(key), value_text(key), message));
+}
+
+static const char* type_name(const TomlValue& v) {
+  switch (v.type()) {
+    case toml::value_t::boolean:
+      return "a boolean";
+    case toml::value_t::integer:
+      return "an integer";
+    case toml::value_t::floating:
+      return "a number";
+    case toml::value_t::string:
+      return "a string";
+    case toml::value_t::array:
+      return "an array";
+    case toml::value_t::table:
+      return "a table";
+    default:
+      return "a date or time";
+  }
+}
+
+double SectionReader::get_double(std::string_view key, double fallback, Range range, std::string_view unit) {
+  const TomlValue* v = find(key);
+  double x = fallback;
+  if (v) {
+    if (v->is_floating())
+      x = v->as_floating();
+    else if (v->is_integer())
+      x = static_cast<double>(v->as_integer());
+    else
+      fail(key,
+           fmt::format("expected {} ({}), got {}", range.describe(), unit.empty() ? "number" : unit, type_name(*v)));
+  }
+  if (v && !range.contains(x))
+    fail(key, fmt::format("must be {}{}", range.describe(), unit.empty() ? "" : fmt::format(" ({})", unit)));
+  record(key, TomlValue(x));
+  return x;
+}
+
+double SectionReader::require_double(std::string_view key, Range range, std::string_view unit) {
+  if (!find(key))
+    fail(key, fmt::format("required: {}{}", range.describe(), unit.empty() ? "" : fmt::format(" ({})", unit)));
+  return get_double(key, 0.0, range, unit);
+}
+
+long SectionReader::get_int(std::string_view key, long fallback, long min, long max) {
+  const TomlValue* v = find(key);
+  long x = fallback;
+  if (v) {
+    if (!v->is_integer()) fail(key, fmt::format("expected an integer in [{}, {}], got {}", min, max, type_name(*v)));
+    x = static_cast<long>(v->as_integer());
+    if (x < min || x > max) fail(key, fmt::format("must be an integer in [{}, {}]", min, max));
+  }
+  record(key, TomlValue(static_cast<toml::integer>(x)));
+  return x;
+}
+
+bool SectionReader::get_bool(std::string_view key, bool fallback) {
+  const TomlValue* v = find(key);
+  bool x = fallback;
+  if (v) {
+    if (!v->is_boolean()) fail(key, fmt::format("expected true or false, got {}", type_name(*v)));
+    x = v->as_boolean();
+  }
+  record(key, TomlValue(x));
+  return x;
+}
+
+std::string SectionReader::get_string(std::string_view key, std::string fallback) {
+  const TomlValue* v = find(key);
+  std::string x = std::move(fallback);
+  if (v) {
+    if (!v->is_string()) fail(key, fmt::format("expected a string, got {}", type_name(*v)));
+    x = v->as_string().str;
+  }
+  record(key, TomlValue(x));
+  return x;
+}
+
+std::string SectionReader::get_choice(std::string_view key, std::string fallback,
+                                      const std::vector<std::string>& allowed) {
+  const TomlValue* v = find(key);
+  std::string x = std::move(fallback);
+  auto list = [&] {
+    std::string s;
+    for (const auto& a : allowed) s += (s.empty() ? "\"" : ", \"") + a + "\"";
+    return s;
+  };
+  if (v) {
+    if (!v->is_string()) fail(key, fmt::format("expected one of {}, got {}", list(), type_name(*v)));
+    x = v->as_string().str;
+    if (std::find(allowed.begin(), allowed.end(), x) == allowed.end())
+      fail(key, fmt::format("must be one of {}", list()));
+  }
+  record(key, TomlValue(x));
+  return x;
+}
+
+std::vector<double> SectionReader::get_doubles(std::string_view key, std::vector<double> fallback, Range range) {
+  const TomlValue* v = find(key);
+  std::vector<double> x = std::move(fallback);
+  if (v) {
+    if (!v->is_array()) fail(key, fmt::format("expected an array of numbers, got {}", type_name(*v)));
+    x.clear();
+    for (const auto& e : v->as_array()) {
+      if (e.is_floating())
+        x.push_back(e.as_floating());
+      else if (e.is_integer())
+        x.push_back(static_cast<double>(e.as_integer()));
+      else
+        fail(key, fmt::format("expected an array of numbers, found {}", type_name(e)));
+      if (!range.contains(x.back())) fail(key, fmt::format("every entry must be {}", range.describe()));
+    }
+  }
+  TomlValue::array_type arr;
+  for (double d : x) arr.emplace_back(d);
+  record(key, TomlValue(arr));
+  return x;
+}
+
+std::optional<double> SectionReader::get_double_or_word(std::string_view key, std::optional<double> fallback,
+                                                        std::string_view word, Range range) {
+  const TomlValue* v = find(key);
+  if (v && v->is_string()) {
+    if (v->as_string().str != word) fail(key, fmt::format("expected {} or \"{}\"", range.describe(), word));
+    record(key, TomlValue(std::string(word)));
+    return std::nullopt;
+  }
+  if (!v && !fallback) {
+    record(key, TomlValue(std::string(word)));
+    return std::nullopt;
+  }
+  return get_double(key, fallback.value_or(0.0), range);
+}
+
+void SectionReader::finish() {
+  const TomlTable* table = &case_.raw.as_table();
+  if (!section_.empty()) {
+    auto it = table->find(section_);
+    if (it == table->end()) return;
+    table = &it->second.as_table();
+  }
+  for (const auto& [k, v] : *table) {
+    if (read_.count(k)) continue;
+    if (section_.empty() && v.is_table()) continue;  // sections are checked by their readers
+    std::vector<std::string> known(read_.begin(), read_.end());
+    std::string list;
+    for (const auto& s : known) list += (list.empty() ? "" : ", ") + s;
+    throw InputError(fmt::format("{}: unknown key{}; known keys here: {}", where(k),
+                                 section_.empty() ? "" : fmt::format(" in [{}]", section_), list));
+  }
+}
+
+}  // namespace cf

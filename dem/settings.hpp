@@ -1,0 +1,51 @@
+#pragma once
+// The [dem] section of a case (docs/case-files.md) and the quantities derived from it.
+#include <string>
+#include <vector>
+
+#include "core/case.hpp"
+#include "core/run_options.hpp"
+
+namespace cf::dem {
+
+enum class ContactModel { linear, hertz_mindlin };
+enum class RestitutionModel { exact, paper };
+enum class RollingModel { constraint, torque, free };
+
+struct Settings {
+  ContactModel contact = ContactModel::linear;
+  RestitutionModel restitution_model = RestitutionModel::exact;
+  double normal_stiffness = 1200.0;  // contact stiffness k_n, N/m (paper §4)
+  double shear_stiffness = 1200.0;   // k_s = k_n in the paper
+  double ball_normal_stiffness = 0;  // > 0: contact stiffness from ball stiffness, (P6)
+  double ball_shear_stiffness = 0;
+  double shear_damping_ratio = 0.0912;  // eta_s
+  double shear_modulus = 2.9e10;        // G, Pa (quartz, paper §4)
+  double poisson_ratio = 0.3;
+  double youngs_modulus = 7.6e10;  // E as quoted in the paper §4, for (P4)
+  double hertz_overlap = 1e-8;     // mean overlap u of (P5), m
+  RollingModel rolling = RollingModel::constraint;
+  double rolling_exponent = 0.75;    // n of (P7)
+  double retarding_time = 0.01;      // lambda of (P8), s
+  double rolling_friction = 0.0;     // mu_r of (P9), m
+  double local_damping = 0.0;        // PFC local damping, 0 for gravity-driven flow (paper §3)
+  double time_step = 0.0;            // s; 0 = automatic
+  double time_step_fraction = 0.05;  // of the smallest contact time
+  long threads = 0;                  // 0 = all cores
+};
+
+Settings read_settings(Case& c);
+
+// Smallest particle-particle reduced mass m* = m_min / 2 and the undamped contact time
+// t_c = pi sqrt(m* / k_n) (REFERENCE.md §2).
+double min_reduced_mass(const MaterialParams& m);
+double contact_time(const MaterialParams& m, const Settings& s);
+double automatic_time_step(const MaterialParams& m, const Settings& s);
+// Damping ratio of (P1): eta = -ln e / sqrt(ln^2 e + pi^2).
+double damping_ratio_paper(double restitution);
+// Linear stiffness of a rod through a Hertzian contact area (P4, P5).
+double rod_stiffness(double youngs_modulus, double diameter, double overlap);
+
+std::vector<DerivedLine> describe(const Case& c, const Settings& s);
+
+}  // namespace cf::dem
