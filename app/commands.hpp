@@ -1,5 +1,6 @@
 #pragma once
-// The subcommands of `chuteflow`. Each returns the process exit code.
+// The subcommands of `chuteflow`, one file each (app/cmd_*.cpp). Each returns the exit code
+// and throws InputError (exit 2) or RunError (exit 3).
 #include <string>
 #include <vector>
 
@@ -7,16 +8,37 @@
 
 namespace cf::app {
 
+// Options every command shares.
 struct CommonArgs {
   std::string case_path;  // empty: the embedded default case
   std::string out_dir = ".";
   std::vector<std::string> overrides;
   bool verbose = false;
   bool quiet = false;
+  bool resume = false;  // dem: continue from DIR/checkpoint.nc
+  bool force = false;   // paired, sweep: redo finished parts
   RunOptions run_options() const;
+};
+
+// `chuteflow compare [DIR] [--dem FILE] [--sh FILE] [--out FILE|DIR]`.
+struct CompareArgs {
+  std::string dir;       // DIR: dem.nc and sh.nc in it, compare.nc written there
+  std::string dem_file;  // overrides DIR/dem.nc
+  std::string sh_file;   // overrides DIR/sh.nc
 };
 
 int run_check(const CommonArgs& a);
 int run_geometry(const CommonArgs& a);
+int run_dem(const CommonArgs& a);
+int run_sh(const CommonArgs& a);
+int run_compare(const CommonArgs& a, const CompareArgs& c);
+int run_report(const CommonArgs& a);  // a.out_dir is the run directory
+int run_paired(const CommonArgs& a);
+int run_sweep(const CommonArgs& a);  // a.case_path is the sweep file
+
+// Make DIR (and parents); InputError if it exists and is not a directory.
+void prepare_out_dir(const std::string& dir);
+// A command that a later issue provides.
+int not_available(const char* name);
 
 }  // namespace cf::app

@@ -1,10 +1,10 @@
 // chuteflow: DEM and Savage-Hutter simulations of one granular avalanche on one chute, and
 // their comparison. `chuteflow --help` lists the commands.
-#include <fmt/format.h>
-
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
+#include <filesystem>
+#include <fmt/format.h>
 #include <functional>
 
 #include "app/commands.hpp"
@@ -24,8 +24,24 @@ RunOptions CommonArgs::run_options() const {
   RunOptions o;
   o.out_dir = out_dir;
   o.log = Log::detect(quiet ? Verbosity::quiet : verbose ? Verbosity::verbose : Verbosity::normal);
+  o.resume = resume;
+  o.force = force;
   o.stop_requested = &stop_requested;
   return o;
+}
+
+void prepare_out_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", dir));
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("--out {}: cannot create the directory: {}", dir, ec.message()));
+}
+
+int not_available(const char* name) {
+  fmt::print(stderr, "error: 'chuteflow {}' is not available in this version\n", name);
+  return exit_bad_input;
 }
 
 }  // namespace cf::app
@@ -36,53 +52,66 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  CLI::App app{
-      "chuteflow: DEM and Savage-Hutter simulations of a granular avalanche on a laboratory chute "
-      "with a dam, and where the depth-averaged model breaks down"};
+  CLI::App app{"chuteflow: DEM and Savage-Hutter simulations of a granular avalanche on a laboratory chute "
+               "with a dam, and where the depth-averaged model breaks down"};
   app.set_version_flag("--version", fmt::format("chuteflow {} (git {})", CHUTEFLOW_VERSION, CHUTEFLOW_GIT_REVISION));
   app.require_subcommand(1);
   CommonArgs args;
+  CompareArgs compare_args;
   std::function<int()> action;
 
-  auto common = [&](CLI::App* sub, bool with_case = true) {
-    if (with_case)
-      sub->add_option("CASE", args.case_path, "case file (TOML); default: the embedded case chiou40_P1_h80")
-          ->check(CLI::ExistingFile);
+  // CASE, --out, --set, -v, -q on a subcommand; `what` names the positional.
+  auto common = [&](CLI::App* sub, const char* positional, const char* positional_help) {
+    if (positional) sub->add_option(positional, args.case_path, positional_help);
     sub->add_option("--out", args.out_dir, "output directory")->capture_default_str();
     sub->add_option("--set", args.overrides, "override a case key, e.g. --set dem.time_step=2e-5 (repeatable)")
-        ->type_name("KEY=VALUE");
+        ->type_name("KEY=VALUE")
+        ->allow_extra_args(false);
     sub->add_flag("-v,--verbose", args.verbose, "more messages");
-    sub->add_flag("-q,--quiet", args.quiet, "no progress and no messages but errors");
+    sub->add_flag("-q,--quiet", args.quiet, "no progress and no messages but errors and warnings");
   };
+  const char* case_help = "case file (TOML); default: the embedded case chiou40_P1_h80";
+  auto on = [&](CLI::App* sub, std::function<int()> f) { sub->callback([&action, f] { action = f; }); };
 
   auto* check = app.add_subcommand("check", "validate a case and print what follows from it");
-  common(check);
-  check->callback([&] { action = [&] { return run_check(args); }; });
+  common(check, "CASE", case_help);
+  on(check, [&] { return run_check(args); });
 
   auto* geometry = app.add_subcommand("geometry", "write DIR/geometry.nc (profile, curvature, dam mask)");
-  common(geometry);
-  geometry->callback([&] { action = [&] { return run_geometry(args); }; });
+  common(geometry, "CASE", case_help);
+  on(geometry, [&] { return run_geometry(args); });
 
-  struct Reserved {
-    const char* name;
-    const char* help;
-  };
-  for (const Reserved r : {Reserved{"dem", "run the discrete-element simulation (DIR/dem.nc)"},
-                           Reserved{"sh", "run the Savage-Hutter simulation (DIR/sh.nc)"},
-                           Reserved{"compare", "depth-average the DEM onto the SH grid and compare (DIR/compare.nc)"},
-                           Reserved{"report", "write DIR/report.html from the netCDF outputs"},
-                           Reserved{"paired", "run dem and sh on one case, compare, report"},
-                           Reserved{"sweep", "paired runs over lists of case keys"}}) {
-    auto* sub = app.add_subcommand(r.name, std::string(r.help) + " (not available in this version)");
-    common(sub);
-    const std::string name = r.name;
-    sub->callback([&, name] {
-      action = [name] {
-        fmt::print(stderr, "error: 'chuteflow {}' is not available in this version\n", name);
-        return exit_bad_input;
-      };
-    });
-  }
+  auto* dem = app.add_subcommand("dem", "run the discrete-element simulation (DIR/dem.nc)");
+  common(dem, "CASE", case_help);
+  dem->add_flag("--resume", args.resume, "continue from DIR/checkpoint.nc");
+  on(dem, [&] { return run_dem(args); });
+
+  auto* sh = app.add_subcommand("sh", "run the Savage-Hutter simulation (DIR/sh.nc)");
+  common(sh, "CASE", case_help);
+  on(sh, [&] { return run_sh(args); });
+
+  auto* compare = app.add_subcommand(
+      "compare", "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from the files");
+  common(compare, nullptr, nullptr);
+  compare->add_option("DIR", compare_args.dir, "run directory with dem.nc and sh.nc; compare.nc is written there");
+  compare->add_option("--dem", compare_args.dem_file, "DEM output (default DIR/dem.nc)");
+  compare->add_option("--sh", compare_args.sh_file, "SH output (default DIR/sh.nc)");
+  on(compare, [&] { return run_compare(args, compare_args); });
+
+  auto* report = app.add_subcommand("report", "write DIR/report.html and DIR/figures/ from the netCDF outputs");
+  common(report, nullptr, nullptr);
+  report->add_option("DIR", args.out_dir, "run directory");
+  on(report, [&] { return run_report(args); });
+
+  auto* paired = app.add_subcommand("paired", "run dem and sh on one case, then compare and report");
+  common(paired, "CASE", case_help);
+  paired->add_flag("--force", args.force, "redo finished parts");
+  on(paired, [&] { return run_paired(args); });
+
+  auto* sweep = app.add_subcommand("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)");
+  common(sweep, "SWEEP", "sweep file (TOML): a base case and parameter lists");
+  sweep->add_flag("--force", args.force, "redo finished runs");
+  on(sweep, [&] { return run_sweep(args); });
 
   try {
     app.parse(argc, argv);
@@ -98,6 +127,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (args.verbose && args.quiet) throw InputError("-v and -q exclude each other");
+    if (!args.case_path.empty() && !std::filesystem::is_regular_file(args.case_path))
+      throw InputError(fmt::format("{}: no such file", args.case_path));
     return action();
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -9,6 +9,7 @@ namespace cf::app {
 
 int run_geometry(const CommonArgs& a) {
   const FullCase fc = load_case(a.case_path, a.overrides);
+  prepare_out_dir(a.out_dir);
   const auto path = std::filesystem::path(a.out_dir) / "geometry.nc";
   write_geometry(fc.base, sh_grid(fc), path);
   const RunOptions o = a.run_options();

@@ -1,0 +1,14 @@
+#pragma once
+// `chuteflow dem`: the discrete-element simulation of a case (issue: DEM solver).
+#include "core/case.hpp"
+#include "core/run_options.hpp"
+#include "dem/settings.hpp"
+
+namespace cf::dem {
+
+// Runs the case and writes o.out_dir/dem.nc (plus settled.nc and checkpoint.nc next to it).
+// Honours o.resume and o.should_stop() (checkpoint, then return). Throws InputError for bad
+// input and RunError when the run fails (NaN, runaway particle, I/O), after writing what it can.
+void run(const Case& c, const Settings& s, const RunOptions& o);
+
+}  // namespace cf::dem
