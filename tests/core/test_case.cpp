@@ -1,6 +1,7 @@
 // Case files: defaults, overrides, and every class of bad input (an InputError naming the key).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 
@@ -93,6 +94,8 @@ struct BadInput {
   std::string key;  // the message must name it
 };
 
+void PrintTo(const BadInput& b, std::ostream* os) { *os << "--set " << b.overrides.front(); }
+
 class CaseBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(CaseBadInput, NamesTheKey) {
@@ -123,7 +126,13 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{{"dem.time_step=1e-3"}, "dem.time_step"},  // above 0.2 t_c
                       BadInput{{"dem.normal_stiffness=-5"}, "dem.normal_stiffness"}, BadInput{{"sh.cfl=0.6"}, "sh.cfl"},
                       BadInput{{"sh.cells_s=2"}, "sh.cells_s"}, BadInput{{"sh.limiter=\"fancy\""}, "sh.limiter"},
-                      BadInput{{"output.end_time=0"}, "output.end_time"}));
+                      BadInput{{"output.end_time=0"}, "output.end_time"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) {
+      std::string name = std::to_string(info.index) + "_" + info.param.key;
+      for (char& ch : name)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return name;
+    });
 
 TEST(Case, FileErrorsNameTheFile) {
   EXPECT_NE(error_of_text("name = 3\n").find("test.toml: key name"), std::string::npos);
