@@ -26,12 +26,22 @@ Result run(const std::string& args) {
   return {WEXITSTATUS(status), out};
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+// A fresh directory, removed with everything in it when the test ends.
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("chuteflow_cli_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  operator const fs::path&() const { return path; }
+  fs::path operator/(const std::string& f) const { return path / f; }
+  std::string string() const { return path.string(); }
+};
 
 }  // namespace
 
@@ -74,7 +84,7 @@ TEST(Cli, BadInputExitsWith2AndNamesTheProblem) {
   EXPECT_EQ(r.code, 2);
   r = run("frobnicate");
   EXPECT_EQ(r.code, 2);
-  const fs::path d = temp_dir("bad");
+  const TempDir d("bad");
   {
     FILE* f = fopen((d / "bad.toml").c_str(), "w");
     fputs("[material]\ndensity = -1\n", f);
@@ -87,7 +97,7 @@ TEST(Cli, BadInputExitsWith2AndNamesTheProblem) {
 }
 
 TEST(Cli, GeometryWritesAFileNcdumpReads) {
-  const fs::path d = temp_dir("geometry");
+  const TempDir d("geometry");
   const Result r = run("geometry --out " + d.string() + " -q");
   ASSERT_EQ(r.code, 0) << r.out;
   const Result dump = [&] {

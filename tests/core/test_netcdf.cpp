@@ -13,16 +13,26 @@ using namespace cf;
 namespace fs = std::filesystem;
 
 namespace {
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+// A fresh directory, removed with everything in it when the test ends.
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("chuteflow_test_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  operator const fs::path&() const { return path; }
+  fs::path operator/(const std::string& f) const { return path / f; }
+  std::string string() const { return path.string(); }
+};
 }  // namespace
 
 TEST(NetCDF, AbandonedWriterLeavesNothing) {
-  const fs::path d = temp_dir("abandon");
+  const TempDir d("abandon");
   {
     nc::Writer w(d / "out.nc");
     w.dim("x", 3);
@@ -31,7 +41,7 @@ TEST(NetCDF, AbandonedWriterLeavesNothing) {
 }
 
 TEST(NetCDF, CommitRenamesAndKeepsAnOldFileUntilThen) {
-  const fs::path d = temp_dir("commit");
+  const TempDir d("commit");
   nc::write_text_atomic(d / "out.nc", "old");
   {
     nc::Writer w(d / "out.nc");
@@ -50,7 +60,7 @@ TEST(NetCDF, CommitRenamesAndKeepsAnOldFileUntilThen) {
 
 TEST(NetCDF, GeometryFileHasTheContractNames) {
   const app::FullCase fc = app::load_case("", {"sh.cells_s=100", "sh.cells_y=20"});
-  const fs::path d = temp_dir("geometry");
+  const TempDir d("geometry");
   write_geometry(fc.base, app::sh_grid(fc), d / "geometry.nc");
   nc::Reader r(d / "geometry.nc");
   EXPECT_EQ(r.dim("s"), 100u);
@@ -82,7 +92,7 @@ TEST(NetCDF, GeometryFileHasTheContractNames) {
 
 TEST(NetCDF, ReaderErrorsAreInputErrors) {
   EXPECT_THROW(nc::Reader("/nonexistent.nc"), InputError);
-  const fs::path d = temp_dir("reader");
+  const TempDir d("reader");
   nc::write_text_atomic(d / "not.nc", "plain text");
   EXPECT_THROW(nc::Reader(d / "not.nc"), InputError);
 }
