@@ -66,6 +66,7 @@ int run_check(const CommonArgs& a) {
   print(describe_geometry(fc.base));
   print(dem::describe(fc.base, fc.dem));
   print(sh::describe(fc.base, fc.sh));
+  print(compare::describe(fc.base, fc.compare));
   if (a.verbose) fmt::print("\n# resolved case\n{}", fc.base.resolved_text());
   return 0;
 }

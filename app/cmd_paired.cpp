@@ -1,8 +1,16 @@
-// `chuteflow paired`.
+// `chuteflow paired [CASE] --out DIR`: dem and sh at the same time, then compare and report
+// (app/paired.hpp). Prints the path of DIR/report.html.
 #include "app/commands.hpp"
+#include "app/paired.hpp"
 
 namespace cf::app {
 
-int run_paired(const CommonArgs&) { return not_available("paired"); }
+int run_paired(const CommonArgs& a) {
+  PairedRequest req;
+  req.case_path = a.case_path;
+  req.overrides = a.overrides;
+  req.dir = a.out_dir;
+  return paired_run(req, a.run_options());
+}
 
 }  // namespace cf::app

@@ -1,8 +1,15 @@
-// `chuteflow sweep`.
+// `chuteflow sweep SWEEP.toml --out DIR` (app/sweep.hpp).
 #include "app/commands.hpp"
+#include "app/sweep.hpp"
+#include "core/error.hpp"
 
 namespace cf::app {
 
-int run_sweep(const CommonArgs&) { return not_available("sweep"); }
+int run_sweep(const CommonArgs& a) {
+  if (a.case_path.empty())
+    throw InputError("sweep: give the sweep file, e.g. chuteflow sweep cases/sweeps/dam_height.toml");
+  const Sweep s = read_sweep_file(a.case_path);
+  return sweep_run(s, a.out_dir, a.overrides, a.run_options());
+}
 
 }  // namespace cf::app

@@ -6,6 +6,7 @@ FullCase complete_case(Case c) {
   FullCase fc;
   fc.dem = dem::read_settings(c);
   fc.sh = sh::read_settings(c);
+  fc.compare = compare::read_settings(c);
   fc.base = std::move(c);
   return fc;
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "compare/settings.hpp"
 #include "core/case.hpp"
 #include "core/grid.hpp"
 #include "dem/settings.hpp"
@@ -15,6 +16,7 @@ struct FullCase {
   Case base;
   dem::Settings dem;
   sh::Settings sh;
+  compare::Settings compare;
 };
 
 // CASE empty: the embedded default case. Throws InputError on bad input.

@@ -17,6 +17,8 @@ Chute::Chute(const ChuteParams& chute, const DamParams& dam, const CapParams& ca
       side_walls_(chute.side_walls),
       dam_(dam),
       cap_(cap) {
+  cos0_ = std::cos(zeta0_);
+  sin0_ = std::sin(zeta0_);
   radius_ = (l2_ > 0.0 && zeta0_ > 0.0) ? l2_ / zeta0_ : std::numeric_limits<double>::infinity();
   X1_ = l1_ * std::cos(zeta0_);
   Z1_ = -l1_ * std::sin(zeta0_);
@@ -46,7 +48,7 @@ double Chute::kappa(double s) const {
 }
 
 std::array<double, 2> Chute::surface(double s) const {
-  if (shape_ == ChuteShape::plane || s <= l1_) return {s * std::cos(zeta0_), -s * std::sin(zeta0_)};
+  if (shape_ == ChuteShape::plane || s <= l1_) return {s * cos0_, -s * sin0_};
   if (s < l1_ + l2_) {
     const double z = zeta(s);
     return {X1_ + radius_ * (std::sin(zeta0_) - std::sin(z)), Z1_ - radius_ * (std::cos(z) - std::cos(zeta0_))};
@@ -55,11 +57,15 @@ std::array<double, 2> Chute::surface(double s) const {
 }
 
 Vec3 Chute::normal(double s) const {
+  if (shape_ == ChuteShape::plane || s <= l1_) return {sin0_, 0.0, cos0_};
+  if (s >= l1_ + l2_) return {0.0, 0.0, 1.0};  // the run-out, zeta = 0
   const double z = zeta(s);
   return {std::sin(z), 0.0, std::cos(z)};
 }
 
 Vec3 Chute::tangent(double s) const {
+  if (shape_ == ChuteShape::plane || s <= l1_) return {cos0_, 0.0, -sin0_};
+  if (s >= l1_ + l2_) return {1.0, 0.0, 0.0};
   const double z = zeta(s);
   return {std::cos(z), 0.0, -std::sin(z)};
 }
@@ -72,7 +78,7 @@ Vec3 Chute::to_lab(const ChutePoint& p) const {
 
 ChutePoint Chute::to_chute(const Vec3& x) const {
   const double X = x[0], Z = x[2];
-  const double c0 = std::cos(zeta0_), s0 = std::sin(zeta0_);
+  const double c0 = cos0_, s0 = sin0_;
   // Upstream of the normal line through the start of the arc: the inclined plane.
   if (shape_ == ChuteShape::plane || (X - X1_) * c0 - (Z - Z1_) * s0 <= 0.0) {
     return {X * c0 - Z * s0, x[1], X * s0 + Z * c0};

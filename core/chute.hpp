@@ -119,6 +119,7 @@ class Chute {
   ChuteShape shape_;
   double zeta0_, l1_, l2_, l3_, radius_, width_;
   bool side_walls_;
+  double cos0_, sin0_;        // of zeta0, cached: the DEM asks for them per particle and step
   double X1_, Z1_, X2_, Z2_;  // lab coordinates of the arc's ends
   double CX_, CZ_;            // centre of curvature
   DamParams dam_;

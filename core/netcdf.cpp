@@ -43,6 +43,18 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   check(nc_create(temp_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_), "create");
 }
 
+Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)) {
+  if (!std::filesystem::exists(final_)) throw InputError(fmt::format("{}: no such file to continue", final_.string()));
+  temp_ = temporary_name(final_);
+  std::filesystem::copy_file(final_, temp_, std::filesystem::copy_options::overwrite_existing);
+  const int status = nc_open(temp_.c_str(), NC_WRITE, &ncid_);
+  if (status != NC_NOERR) {
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+    throw InputError(fmt::format("{}: cannot continue the file: {}", final_.string(), nc_strerror(status)));
+  }
+}
+
 Writer::~Writer() {
   if (committed_) return;
   if (ncid_ >= 0) nc_close(ncid_);
@@ -119,6 +131,10 @@ void Writer::att(const std::string& name, double value) { att(NC_GLOBAL, name, v
 
 void Writer::att(int varid, const std::string& name, double value) {
   check(nc_put_att_double(ncid_, varid, name.c_str(), NC_DOUBLE, 1, &value), "attribute " + name);
+}
+
+void Writer::att(int varid, const std::string& name, nc_type type, const std::vector<int>& values) {
+  check(nc_put_att_int(ncid_, varid, name.c_str(), type, values.size(), values.data()), "attribute " + name);
 }
 
 void Writer::att(const std::string& name, long long value) {

@@ -29,9 +29,15 @@ struct VarSpec {
   bool fill = false;  // declare _FillValue (NaN for floats) for masked fields
 };
 
+// Tag of the Writer that continues an existing file.
+struct Append {};
+
 class Writer {
  public:
   explicit Writer(std::filesystem::path final_path);
+  // Continue the existing file final_path (e.g. a resumed run): it is copied to the temporary
+  // name and opened there for writing; commit() replaces it.
+  Writer(std::filesystem::path final_path, Append);
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
@@ -43,6 +49,8 @@ class Writer {
   void att(const std::string& name, long long value);
   void att(int varid, const std::string& name, std::string_view text);
   void att(int varid, const std::string& name, double value);
+  // Integer list stored as `type` (e.g. NC_BYTE flag_masks matching a byte variable, CF).
+  void att(int varid, const std::string& name, nc_type type, const std::vector<int>& values);
   // Conventions, source (version and git revision), case (the resolved case text), and
   // history; call before end_define().
   void standard_attributes(const Case& c, std::string_view title);

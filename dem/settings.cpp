@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/section_reader.hpp"
+#include "dem/restitution.hpp"
 
 namespace cf::dem {
 
@@ -46,6 +47,18 @@ Settings read_settings(Case& c) {
                                     "the largest stable step here is {:.3g} s (0 chooses {:.3g} s)",
                                     contact_time(c.material, s), bound, automatic_time_step(c.material, s)));
   s.threads = r.get_int("threads", 0, 0, 1024);
+  s.neighbour_skin = r.get_double("neighbour_skin", 0.5 * c.material.diameter_min, Range::positive(), "m");
+  s.settle_energy = r.get_double("settle_energy", 1e-4, Range::positive(), "of m g d per particle");
+  s.settle_max_time = r.get_double("settle_max_time", 3.0, Range::positive(), "s");
+  s.grow_time = r.get_double("grow_time", 0.1, Range::positive(), "s");
+  s.max_speed = r.get_double("max_speed", 50.0, Range::positive(), "m/s");
+  if (s.contact == ContactModel::linear && s.restitution_model == RestitutionModel::exact &&
+      c.material.restitution < min_exact_restitution)
+    r.fail("restitution_model",
+           fmt::format("material.restitution = {} cannot be reached by a linear contact that may not pull (the "
+                       "smallest is {}); use restitution_model = \"paper\"",
+                       c.material.restitution, min_exact_restitution));
+  s.normal_damping_ratio = normal_damping_ratio(c.material.restitution, s);
   r.finish();
   return s;
 }
@@ -55,8 +68,26 @@ double min_reduced_mass(const MaterialParams& m) {
   return 0.5 * m.density * std::numbers::pi / 6.0 * d * d * d;
 }
 
+double effective_modulus(const Settings& s) {
+  const double E = 2.0 * s.shear_modulus * (1.0 + s.poisson_ratio);
+  return E / (2.0 * (1.0 - s.poisson_ratio * s.poisson_ratio));
+}
+
+double effective_shear_modulus(const Settings& s) { return s.shear_modulus / (2.0 * (2.0 - s.poisson_ratio)); }
+
+double normal_damping_ratio(double e, const Settings& s) {
+  if (s.contact == ContactModel::linear && s.restitution_model == RestitutionModel::exact)
+    return exact_damping_ratio(e);
+  return damping_ratio_paper(e);
+}
+
 double contact_time(const MaterialParams& m, const Settings& s) {
-  return std::numbers::pi * std::sqrt(min_reduced_mass(m) / s.normal_stiffness);
+  const double ms = min_reduced_mass(m);
+  if (s.contact == ContactModel::hertz_mindlin) {
+    const double Rs = 0.25 * m.diameter_min, Es = effective_modulus(s), v = 5.0;
+    return 2.868 * std::pow(ms * ms / (Rs * Es * Es * v), 0.2);
+  }
+  return std::numbers::pi * std::sqrt(ms / s.normal_stiffness);
 }
 
 double automatic_time_step(const MaterialParams& m, const Settings& s) {
@@ -94,8 +125,22 @@ std::vector<DerivedLine> describe(const Case& c, const Settings& s) {
                   s.time_step > 0 ? "given" : fmt::format("{} of the contact time", s.time_step_fraction)));
   add("steps",
       fmt::format("{:.0f} to t = {} s", c.output.end_time / automatic_time_step(c.material, s), c.output.end_time));
-  add("damping ratio (P1)",
-      fmt::format("{:.4f} for e = {}", damping_ratio_paper(c.material.restitution), c.material.restitution));
+  const double e = c.material.restitution, eta_p = damping_ratio_paper(e);
+  add("damping ratio (P1)", fmt::format("{:.4f} for e = {}: with no tension the contact ends early and restitutes "
+                                        "{:.4f} (restitution_model \"paper\")",
+                                        eta_p, e, no_tension_restitution(eta_p)));
+  if (e >= min_exact_restitution)
+    add("damping ratio (exact)", fmt::format("{:.4f}: the no-tension contact restitutes {:.4f} = e "
+                                             "(restitution_model \"exact\")",
+                                             exact_damping_ratio(e), no_tension_restitution(exact_damping_ratio(e))));
+  add("restitution model",
+      fmt::format("{} (eta_n = {:.4f}{})", s.restitution_model == RestitutionModel::exact ? "exact" : "paper",
+                  s.normal_damping_ratio,
+                  s.contact == ContactModel::hertz_mindlin ? ", used as beta of Hertz-Mindlin: (P1) form" : ""));
+  if (s.contact == ContactModel::hertz_mindlin)
+    add("Hertz-Mindlin (P3)",
+        fmt::format("E* = {:.3g} Pa, G* = {:.3g} Pa; contact time at 5 m/s {:.2e} s", effective_modulus(s),
+                    effective_shear_modulus(s), contact_time(c.material, s)));
   add("Hertz rod stiffness (P4, P5)",
       fmt::format("{:.0f} N/m for E = {:.3g} Pa, d = {} m, u = {:.3g} m (E = 2G(1+nu) = {:.3g} Pa gives {:.0f} N/m)",
                   rod_stiffness(s.youngs_modulus, 0.005, s.hertz_overlap), s.youngs_modulus, 0.005, s.hertz_overlap,
@@ -104,6 +149,12 @@ std::vector<DerivedLine> describe(const Case& c, const Settings& s) {
   add("friction", fmt::format("mu particle = tan {} = {:.3f}, mu wall = tan {} = {:.3f}",
                               c.material.internal_friction_deg, std::tan(deg_to_rad(c.material.internal_friction_deg)),
                               c.material.basal_friction_deg, std::tan(deg_to_rad(c.material.basal_friction_deg))));
+  add("rotation", s.rolling == RollingModel::constraint
+                      ? fmt::format("constraint (P7, P8): n = {}, lambda = {} s", s.rolling_exponent, s.retarding_time)
+                  : s.rolling == RollingModel::torque
+                      ? fmt::format("rolling torque (P9): mu_r = {} m", s.rolling_friction)
+                      : std::string("free"));
+  add("neighbour skin", fmt::format("{:.2g} m", s.neighbour_skin));
   return out;
 }
 

@@ -32,15 +32,30 @@ struct Settings {
   double time_step = 0.0;            // s; 0 = automatic
   double time_step_fraction = 0.05;  // of the smallest contact time
   long threads = 0;                  // 0 = all cores
+  // Neighbour list and release (docs/case-files.md).
+  double neighbour_skin = 0.002;  // m
+  double settle_energy = 1e-4;    // settled when mean kinetic energy < this x m g d (means)
+  double settle_max_time = 3.0;   // s of simulated settling at most
+  double grow_time = 0.1;         // s: inserted particles grow to full size (friction off)
+  double max_speed = 50.0;        // m/s: a faster particle stops the run (exit 3)
+  // Derived: normal damping ratio (linear: eta_n; Hertz-Mindlin: beta).
+  double normal_damping_ratio = 0.0;
 };
 
 Settings read_settings(Case& c);
 
 // Smallest particle-particle reduced mass m* = m_min / 2 and the undamped contact time
-// t_c = pi sqrt(m* / k_n) (REFERENCE.md §2).
+// t_c = pi sqrt(m* / k_n) (REFERENCE.md §2); Hertz-Mindlin: 2.87 (m*^2 / (R* E*^2 v))^(1/5) at
+// the impact speed v = 5 m/s (the flow's largest).
 double min_reduced_mass(const MaterialParams& m);
 double contact_time(const MaterialParams& m, const Settings& s);
 double automatic_time_step(const MaterialParams& m, const Settings& s);
+// Hertz-Mindlin effective moduli of two equal spheres: E* = E / (2 (1 - nu^2)), G* = G / (2 (2 - nu)),
+// E = 2 G (1 + nu).
+double effective_modulus(const Settings& s);
+double effective_shear_modulus(const Settings& s);
+// Normal damping ratio for the restitution: the exact no-tension root or (P1).
+double normal_damping_ratio(double restitution, const Settings& s);
 // Damping ratio of (P1): eta = -ln e / sqrt(ln^2 e + pi^2).
 double damping_ratio_paper(double restitution);
 // Linear stiffness of a rod through a Hertzian contact area (P4, P5).

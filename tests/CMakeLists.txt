@@ -11,3 +11,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(app)
+add_subdirectory(compare)
+add_subdirectory(dem)
+add_subdirectory(savage_hutter)

@@ -1,0 +1,247 @@
+#include "app/paired.hpp"
+
+#include <fmt/format.h>
+
+#include <ctime>
+#include <sstream>
+
+#include "app/child.hpp"
+#include "app/full_case.hpp"
+#include "app/report_tool.hpp"
+#include "chuteflow_version.hpp"
+#include "core/error.hpp"
+#include "core/netcdf.hpp"
+
+namespace cf::app {
+
+namespace fs = std::filesystem;
+
+PairedPlan plan_paired(const PairedState& s, bool force) {
+  PairedPlan p;
+  p.run_dem = force || !s.dem.reusable();
+  p.resume_dem = p.run_dem && !force && s.checkpoint_matches;
+  p.run_sh = force || !s.sh.reusable();
+  p.run_compare = p.run_dem || p.run_sh || !s.compare.reusable() || !s.compare_newer;
+  p.run_report = p.run_compare || !s.report_newer || force;
+  return p;
+}
+
+namespace {
+
+bool newer_or_same(const fs::path& a, const fs::path& b) {
+  std::error_code e1, e2;
+  const auto ta = fs::last_write_time(a, e1), tb = fs::last_write_time(b, e2);
+  return !e1 && !e2 && ta >= tb;
+}
+
+bool checkpoint_matches(const fs::path& f, const TomlValue& cur, const TomlValue& raw) {
+  std::error_code ec;
+  if (!fs::is_regular_file(f, ec)) return false;
+  try {
+    nc::Reader r(f);
+    const std::string text = r.att_text("case");
+    StampRule rule = stamp_rule(Output::dem);
+    rule.ignored_keys.push_back("output.end_time");  // `dem --resume` may run further
+    return text.empty() || stamp_matches(parse_stamp(text), cur, raw, rule);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+PairedState inspect(const fs::path& dir, const Case& c) {
+  const TomlValue cur = parse_stamp(c.resolved_text());
+  const double T = c.output.end_time;
+  PairedState s;
+  s.dem = inspect_output(dir / "dem.nc", Output::dem, cur, c.raw, T);
+  s.sh = inspect_output(dir / "sh.nc", Output::sh, cur, c.raw, T);
+  s.compare = inspect_output(dir / "compare.nc", Output::compare, cur, c.raw, T);
+  s.checkpoint_matches = checkpoint_matches(dir / "checkpoint.nc", cur, c.raw);
+  s.compare_newer =
+      newer_or_same(dir / "compare.nc", dir / "dem.nc") && newer_or_same(dir / "compare.nc", dir / "sh.nc");
+  s.report_newer = newer_or_same(dir / "report.html", dir / "compare.nc");
+  return s;
+}
+
+std::string toml_text(const TomlValue& v) {
+  std::ostringstream os;
+  os << toml::format(v, 0, 15);
+  std::string s = os.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+// The case's [compare] keys as --set overrides: `compare` reads the case stored in dem.nc,
+// which was reused if it differs only in [compare]. The resolved section when this binary
+// reads it (every key, defaults included), else the keys given.
+std::vector<std::string> compare_overrides(const Case& c) {
+  std::vector<std::string> out;
+  const auto& r = c.resolved.as_table();
+  const auto& t = r.count("compare") ? r : c.raw.as_table();
+  const auto it = t.find("compare");
+  if (it == t.end() || !it->second.is_table()) return out;
+  for (const auto& [k, v] : it->second.as_table()) out.push_back(fmt::format("compare.{}={}", k, toml_text(v)));
+  return out;
+}
+
+bool has_raw_key(const Case& c, const char* section, const char* key) {
+  const auto& t = c.raw.as_table();
+  const auto it = t.find(section);
+  return it != t.end() && it->second.is_table() && it->second.as_table().count(key);
+}
+
+std::vector<std::string> solver_argv(const std::string& sub, const PairedRequest& req, const RunOptions& o) {
+  std::vector<std::string> a = {self_exe().string(), sub};
+  if (!req.case_path.empty()) a.push_back(req.case_path);
+  a.insert(a.end(), {"--out", req.dir.string()});
+  for (const auto& s : req.overrides) a.insert(a.end(), {"--set", s});
+  if (o.log.verbosity == Verbosity::quiet) a.push_back("-q");
+  if (o.log.verbosity == Verbosity::verbose) a.push_back("-v");
+  return a;
+}
+
+// Throw for a failed child: exit 2 -> InputError, anything else -> RunError.
+void check_child(const Child& c) {
+  if (c.exit_code == 0) return;
+  const std::string tail = c.log.empty() ? "" : "\n" + log_tail(c.log) + fmt::format("  (log: {})", c.log.string());
+  const std::string msg = fmt::format("chuteflow {} exited with code {}{}", c.label, c.exit_code, tail);
+  if (c.exit_code == exit_bad_input) throw InputError(msg);
+  throw RunError(msg);
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char stamp[64];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return stamp;
+}
+
+// DIR/run_times.toml: wall time of each part when it last ran (read by the report).
+void record_times(const fs::path& dir, const std::vector<Child>& ran) {
+  const fs::path f = dir / "run_times.toml";
+  TomlValue t = TomlTable{};
+  std::error_code ec;
+  if (fs::is_regular_file(f, ec)) {
+    try {
+      t = toml::parse<toml::discard_comments, std::map, std::vector>(f.string());
+    } catch (const std::exception&) {
+      t = TomlTable{};
+    }
+  }
+  for (const auto& c : ran) {
+    TomlTable e;
+    e["wall_seconds"] = c.wall_seconds;
+    e["finished"] = utc_now();
+    e["exit_code"] = static_cast<toml::integer>(c.exit_code);
+    t.as_table()[c.label] = TomlValue(e);
+  }
+  t.as_table()["chuteflow"] = fmt::format("{} (git {})", CHUTEFLOW_VERSION, CHUTEFLOW_GIT_REVISION);
+  std::ostringstream os;
+  os << "# Wall time of each part of the paired run when it last ran (chuteflow paired).\n" << toml::format(t, 0, 15);
+  nc::write_text_atomic(f, os.str());
+}
+
+// Run the children, wait, record the times; returns exit_interrupted on a stop, else 0.
+int run_stage(std::vector<Child> children, const fs::path& dir, const RunOptions& o) {
+  if (children.empty()) return 0;
+  const bool stopped = wait_all(children, o.stop_requested);
+  record_times(dir, children);
+  if (stopped) return exit_interrupted;
+  for (const auto& c : children) check_child(c);
+  return 0;
+}
+
+void require_finished(const OutputState& s, const char* file) {
+  if (!s.reusable()) throw RunError(fmt::format("{} is not complete after its run: {}", file, s.why));
+}
+
+int interrupted(const fs::path& dir, const Log& log) {
+  log.warn("interrupted: finished files in {} are kept{}; run the same command again to continue", dir.string(),
+           fs::exists(dir / "checkpoint.nc") ? ", the DEM resumes from checkpoint.nc" : "");
+  return exit_interrupted;
+}
+
+// dem and sh at the same time: the DEM keeps the terminal, the SH writes to DIR/sh.log.
+std::vector<Child> start_solvers(const PairedPlan& plan, const PairedRequest& req, const RunOptions& o, const Case& c) {
+  const Log& log = o.log;
+  std::vector<Child> solvers;
+  if (plan.run_dem) {
+    auto argv = solver_argv("dem", req, o);
+    if (plan.resume_dem) argv.push_back("--resume");
+    log.info("dem: {} (case {})", plan.resume_dem ? "resuming from checkpoint.nc" : "running", c.name);
+    solvers.push_back(spawn("dem", argv, req.dem_log ? req.dir / "dem.log" : fs::path{}));
+  }
+  if (plan.run_sh) {
+    auto argv = solver_argv("sh", req, o);
+    // SH alongside the DEM: one thread, unless the case says otherwise.
+    if (plan.run_dem && !has_raw_key(c, "sh", "threads")) argv.insert(argv.end(), {"--set", "sh.threads=1"});
+    const fs::path sh_log = req.sh_log ? req.dir / "sh.log" : fs::path{};
+    log.info("sh: running{}", sh_log.empty() ? "" : fmt::format(" alongside, output in {}", sh_log.string()));
+    solvers.push_back(spawn("sh", argv, sh_log));
+  }
+  return solvers;
+}
+
+}  // namespace
+
+void ensure_run_dir(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError(fmt::format("--out {}: exists and is not a directory", dir.string()));
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("--out {}: cannot create the directory: {}", dir.string(), ec.message()));
+}
+
+bool paired_complete(const fs::path& dir, const Case& c, bool with_report) {
+  const PairedState s = inspect(dir, c);
+  return s.dem.reusable() && s.sh.reusable() && s.compare.reusable() && s.compare_newer &&
+         (!with_report || s.report_newer);
+}
+
+int paired_run(const PairedRequest& req, const RunOptions& o) {
+  const FullCase fc = load_case(req.case_path, req.overrides);  // bad input: exit 2 before anything runs
+  ensure_run_dir(req.dir);
+  const Case& c = fc.base;
+  const Log& log = o.log;
+  const PairedState st = inspect(req.dir, c);
+  const PairedPlan plan = plan_paired(st, o.force);
+  if (!plan.run_dem)
+    log.info("dem: reusing {}", (req.dir / "dem.nc").string());
+  else if (st.dem.exists)
+    log.info("dem: {} is {}", (req.dir / "dem.nc").string(), st.dem.why);
+  if (!plan.run_sh) log.info("sh: reusing {}", (req.dir / "sh.nc").string());
+
+  std::vector<Child> solvers = start_solvers(plan, req, o, c);
+  if (run_stage(std::move(solvers), req.dir, o) == exit_interrupted || o.should_stop())
+    return interrupted(req.dir, log);
+
+  PairedState after = inspect(req.dir, c);
+  require_finished(after.dem, "dem.nc");
+  require_finished(after.sh, "sh.nc");
+  if (plan.run_compare || !after.compare.reusable() || !after.compare_newer) {
+    std::vector<std::string> argv = {self_exe().string(), "compare", req.dir.string()};
+    for (const auto& s : compare_overrides(c)) argv.insert(argv.end(), {"--set", s});
+    if (log.verbosity == Verbosity::quiet) argv.push_back("-q");
+    log.info("compare: running");
+    if (run_stage({spawn("compare", argv)}, req.dir, o) == exit_interrupted) return interrupted(req.dir, log);
+    after = inspect(req.dir, c);
+    require_finished(after.compare, "compare.nc");
+  } else {
+    log.info("compare: reusing {}", (req.dir / "compare.nc").string());
+  }
+  if (!req.report) return exit_ok;
+  if (plan.run_report || o.force || !inspect(req.dir, c).report_newer) {
+    const double t0 = steady_seconds();
+    const int rc = run_report_script("report", req.dir, log, o.stop_requested);
+    if (rc == exit_interrupted) return interrupted(req.dir, log);
+    Child r;
+    r.label = "report";
+    r.exit_code = rc;
+    r.wall_seconds = steady_seconds() - t0;
+    record_times(req.dir, {r});
+    if (rc != 0) throw RunError(fmt::format("the report script exited with code {}", rc));
+  }
+  fmt::print("{}\n", (fs::absolute(req.dir) / "report.html").lexically_normal().string());
+  return exit_ok;
+}
+
+}  // namespace cf::app

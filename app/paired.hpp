@@ -1,0 +1,55 @@
+#pragma once
+// `chuteflow paired`: dem and sh on one case at the same time (child processes of this
+// executable, so the pair costs the DEM's time), then compare, then report. Finished parts
+// are reused (app/stamp.hpp); an interrupted DEM resumes from DIR/checkpoint.nc.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/stamp.hpp"
+#include "core/run_options.hpp"
+
+namespace cf::app {
+
+// What to do with each part, decided from the state of DIR (a pure function, tested).
+struct PairedPlan {
+  bool run_dem = false, resume_dem = false, run_sh = false, run_compare = false, run_report = false;
+};
+
+struct PairedState {
+  OutputState dem, sh, compare;
+  bool checkpoint_matches = false;  // DIR/checkpoint.nc exists and is from this case
+  bool compare_newer = false;       // compare.nc is newer than dem.nc and sh.nc
+  bool report_newer = false;        // report.html is newer than compare.nc
+};
+
+PairedPlan plan_paired(const PairedState& s, bool force);
+
+struct PairedRequest {
+  std::string case_path;               // "" = embedded default
+  std::vector<std::string> overrides;  // --set, passed to every child
+  std::filesystem::path dir;
+  bool report = true;
+  bool sh_log = true;    // sh's output to DIR/sh.log (the DEM keeps the terminal)
+  bool dem_log = false;  // dem's output to DIR/dem.log
+};
+
+// Make DIR (and parents); InputError naming DIR if it exists and is not a directory.
+void ensure_run_dir(const std::filesystem::path& dir);
+
+// Runs what plan_paired says; returns the exit code (0, 2, 3, or exit_interrupted).
+int paired_run(const PairedRequest& req, const RunOptions& o);
+
+}  // namespace cf::app
+
+namespace cf {
+struct Case;
+}
+
+namespace cf::app {
+
+// DIR holds a finished paired run of case c: dem.nc, sh.nc, compare.nc reusable and, when
+// `with_report`, report.html newer than compare.nc.
+bool paired_complete(const std::filesystem::path& dir, const Case& c, bool with_report);
+
+}  // namespace cf::app

@@ -1,0 +1,23 @@
+#pragma once
+// The figure and HTML script (scripts/report.py, run by Debian's /usr/bin/python3 with
+// matplotlib and netCDF4) and how `report`, `paired` and `sweep` call it.
+#include <atomic>
+#include <filesystem>
+#include <string>
+
+#include "core/progress.hpp"
+
+namespace cf::app {
+
+// $CHUTEFLOW_REPORT_SCRIPT, else scripts/report.py next to the build tree (<exe>/../../), else
+// in the source tree this binary was built from. InputError when none exists.
+std::filesystem::path report_script();
+// $CHUTEFLOW_PYTHON, else /usr/bin/python3.
+std::string report_python();
+
+// `report.py report DIR` or `report.py summary DIR`. Returns the script's exit code
+// (130 when interrupted); throws RunError when it cannot start.
+int run_report_script(const std::string& what, const std::filesystem::path& dir, const Log& log,
+                      const std::atomic<bool>* stop);
+
+}  // namespace cf::app

@@ -1,0 +1,60 @@
+#pragma once
+// `chuteflow sweep SWEEP.toml --out DIR`: paired runs over lists of case keys.
+//
+//   base = "../chiou45_P2_h80.toml"   # relative to the sweep file; absent: the default case
+//   [sweep]
+//   mode = "product"                  # or "zip" (lists of equal length, taken together)
+//   [sweep.parameters]
+//   "dam.height" = [0.02, 0.04, 0.08]
+//   [set]                             # fixed overrides for every run
+//   "output.end_time" = 2.0
+//
+// Each run is a `chuteflow paired` child in DIR/<NN>_<key>=<value>...; finished runs are
+// skipped, unfinished or broken ones (re)done. DIR/summary.csv has one row per run and every
+// scalar metric; DIR/summary.html plots each metric against each swept parameter.
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/run_options.hpp"
+
+namespace cf::app {
+
+struct SweepRun {
+  std::string name;                                         // directory name in DIR
+  std::vector<std::pair<std::string, std::string>> values;  // swept key, value as TOML text
+  std::vector<std::string> overrides;                       // [set] then swept, as key=value
+};
+
+struct Sweep {
+  std::filesystem::path source;  // the sweep file
+  std::filesystem::path base;    // "" = the embedded default case
+  std::string mode;              // "product" | "zip"
+  std::vector<std::string> keys;
+  std::vector<SweepRun> runs;
+};
+
+// Parse and expand (pure; InputError naming `source` and the key on bad input). Does not
+// check the keys against the case: validate_sweep does.
+Sweep parse_sweep(std::string_view text, const std::filesystem::path& source);
+Sweep read_sweep_file(const std::filesystem::path& path);
+// Load every run's case (base + overrides): an unknown key or bad value is an InputError.
+void validate_sweep(const Sweep& s, const std::vector<std::string>& cli_overrides);
+
+// How many paired runs at once and how many DEM threads each, on `cores` cores.
+// dem_threads_requested: dem.threads given in the sweep (0 = not given).
+struct SweepSlots {
+  int jobs = 1;
+  int dem_threads = 1;
+};
+SweepSlots sweep_slots(int cores, std::size_t runs, long dem_threads_requested);
+
+// The file name a value takes in a run directory name ([A-Za-z0-9.+-], others '_').
+std::string name_part(std::string_view text);
+
+int sweep_run(const Sweep& s, const std::filesystem::path& dir, const std::vector<std::string>& cli_overrides,
+              const RunOptions& o);
+
+}  // namespace cf::app

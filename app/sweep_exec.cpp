@@ -1,0 +1,164 @@
+// The sweep's run loop: paired children, as many at once as the cores allow.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+#include "app/child.hpp"
+#include "app/commands.hpp"
+#include "app/full_case.hpp"
+#include "app/paired.hpp"
+#include "app/report_tool.hpp"
+#include "app/summary.hpp"
+#include "app/sweep.hpp"
+#include "core/error.hpp"
+#include "core/netcdf.hpp"
+
+namespace cf::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+long requested_dem_threads(const Sweep& s, const std::vector<std::string>& cli) {
+  long n = 0;
+  auto scan = [&](const std::string& o) {
+    if (o.rfind("dem.threads=", 0) == 0) n = std::atol(o.c_str() + 12);
+  };
+  for (const auto& r : s.runs)
+    for (const auto& o : r.overrides) scan(o);
+  for (const auto& o : cli) scan(o);
+  return n;
+}
+
+// The lines of a log tail joined with " / ", without the indentation.
+std::string one_line(const std::string& tail) {
+  std::string out, line;
+  std::istringstream is(tail);
+  while (std::getline(is, line)) {
+    const auto b = line.find_first_not_of(' ');
+    if (b == std::string::npos) continue;
+    if (!out.empty()) out += " / ";
+    out += line.substr(b);
+  }
+  return out.empty() ? "see paired.log" : out;
+}
+
+struct Progress {
+  const Log& log;
+  std::size_t total, skipped;
+  double t0 = steady_seconds();
+  std::string last_counts;
+  double last_print = -1e9;
+  void draw(std::size_t done, std::size_t failed, std::size_t running, bool final) {
+    if (log.verbosity == Verbosity::quiet) return;
+    const double el = steady_seconds() - t0;
+    const std::size_t ran = done + failed - skipped, left = total - done - failed;
+    std::string eta;
+    if (ran > 0 && left > 0)
+      eta = ", ETA " + format_duration(el / static_cast<double>(ran) * static_cast<double>(left));
+    const std::string counts =
+        fmt::format("{}/{} runs finished ({} reused), {} failed, {} running", done, total, skipped, failed, running);
+    const std::string line = fmt::format("sweep: {}, {}{}", counts, format_duration(el), eta);
+    if (log.terminal) {
+      std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
+    } else if (counts != last_counts || final || el - last_print >= 60.0) {  // a log file: changes, once a minute
+      std::fprintf(stderr, "%s\n", line.c_str());
+      last_print = el;
+    }
+    last_counts = counts;
+  }
+};
+
+std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const fs::path& dir,
+                                     const std::vector<std::string>& cli, int dem_threads, bool force) {
+  std::vector<std::string> a = {self_exe().string(), "paired"};
+  if (!s.base.empty()) a.push_back(s.base.string());
+  a.insert(a.end(), {"--out", dir.string(), "-q"});
+  a.insert(a.end(), {"--set", fmt::format("dem.threads={}", dem_threads), "--set", "sh.threads=1"});
+  for (const auto& o : run.overrides) a.insert(a.end(), {"--set", o});
+  for (const auto& o : cli) a.insert(a.end(), {"--set", o});
+  if (force) a.push_back("--force");
+  return a;
+}
+
+void write_summary(const Sweep& s, const fs::path& dir, std::vector<RunRecord>& rec) {
+  for (auto& r : rec) r.metrics = run_metrics(dir / r.name);
+  nc::write_text_atomic(dir / "summary.csv", summary_csv(s.keys, rec));
+  nc::write_text_atomic(dir / "sweep_runs.toml", sweep_manifest(s.source.string(), s.mode, s.keys, rec));
+}
+
+}  // namespace
+
+int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o) {
+  validate_sweep(s, cli);
+  ensure_run_dir(dir);
+  const Log& log = o.log;
+  std::vector<RunRecord> rec;
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const auto& run = s.runs[i];
+    std::vector<std::string> ov = run.overrides;
+    ov.insert(ov.end(), cli.begin(), cli.end());
+    const FullCase fc = load_case(s.base.string(), ov);
+    const bool finished = !o.force && paired_complete(dir / run.name, fc.base, true);
+    rec.push_back({run.name, run.values, finished ? "done" : "not run", "", {}});
+    if (!finished) todo.push_back(i);
+  }
+  const SweepSlots sl =
+      sweep_slots(static_cast<int>(std::thread::hardware_concurrency()), todo.size(), requested_dem_threads(s, cli));
+  log.info("sweep: {} runs ({} to do), {} at once with {} DEM thread{} each; output in {}", s.runs.size(), todo.size(),
+           sl.jobs, sl.dem_threads, sl.dem_threads == 1 ? "" : "s", dir.string());
+  Progress pr{log, s.runs.size(), s.runs.size() - todo.size(), steady_seconds(), {}, -1e9};
+  std::vector<Child> running;
+  std::size_t next = 0, done = s.runs.size() - todo.size(), failed = 0;
+  bool stopped = false;
+  while (next < todo.size() || !running.empty()) {
+    if (o.should_stop() && !stopped) {
+      stopped = true;
+      terminate_children(running);
+    }
+    while (!stopped && next < todo.size() && static_cast<int>(running.size()) < sl.jobs) {
+      const SweepRun& run = s.runs[todo[next++]];
+      const fs::path rd = dir / run.name;
+      fs::create_directories(rd);
+      running.push_back(spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force), rd / "paired.log"));
+    }
+    poll_children(running);
+    for (auto it = running.begin(); it != running.end();) {
+      if (!it->done) {
+        ++it;
+        continue;
+      }
+      auto r = std::find_if(rec.begin(), rec.end(), [&](const RunRecord& x) { return x.name == it->label; });
+      if (it->exit_code == 0) {
+        r->status = "done", r->error.clear(), ++done;
+      } else if (stopped || it->exit_code == exit_interrupted) {
+        r->status = "not run", r->error = "interrupted";
+      } else {
+        r->status = "failed", ++failed;
+        r->error = fmt::format("exit {}: {}", it->exit_code, one_line(log_tail(it->log, 3)));
+        log.warn("sweep: run {} failed (exit {}); log: {}", it->label, it->exit_code, it->log.string());
+      }
+      it = running.erase(it);
+    }
+    pr.draw(done, failed, running.size(), false);
+    if (!running.empty() || next < todo.size()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  pr.draw(done, failed, 0, true);
+  write_summary(s, dir, rec);
+  if (stopped) {
+    log.warn("interrupted: finished runs are kept; run the same command again to do the rest");
+    return exit_interrupted;
+  }
+  const int rc = run_report_script("summary", dir, log, o.stop_requested);
+  if (rc == exit_interrupted) return rc;
+  if (rc != 0) log.warn("the summary page could not be drawn (exit {}); summary.csv is complete", rc);
+  fmt::print("{}\n", (fs::absolute(dir) / "summary.html").lexically_normal().string());
+  return failed > 0 ? exit_run_failed : exit_ok;
+}
+
+}  // namespace cf::app

@@ -1,0 +1,71 @@
+#pragma once
+// Reading dem.nc and sh.nc against their output contracts (docs/compare.md): the case stored
+// in each file's `case` attribute, the geometry check between them, the time matching, and
+// one snapshot at a time.
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "compare/coarse_grain.hpp"
+#include "compare/fields.hpp"
+#include "compare/settings.hpp"
+#include "core/case.hpp"
+#include "core/grid.hpp"
+#include "core/netcdf.hpp"
+
+namespace cf::compare {
+
+// The variables each file must have; a missing one is an InputError naming it.
+extern const std::vector<std::string> dem_contract;
+extern const std::vector<std::string> sh_contract;
+void require_variables(const nc::Reader& f, const std::vector<std::string>& names, std::string_view what);
+
+// The case stored in a file, with `compare.*` overrides (others are an InputError: the case
+// of a result cannot be changed after the run).
+Case stored_case(const nc::Reader& f, const std::vector<std::string>& overrides);
+// InputError unless both cases have the same chute and dam; names every differing key.
+void check_same_geometry(const Case& dem, const Case& sh, const std::string& dem_name, const std::string& sh_name);
+
+struct DemInput {
+  std::unique_ptr<nc::Reader> file;
+  Case kase;
+  std::vector<double> time, mass, radius, mass_retained, front_s;
+  std::size_t particles = 0;
+};
+DemInput open_dem(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+// Active particles of record `k` in the chute frame, with mass, radius and base forces.
+void read_snapshot(const DemInput& d, const Chute& chute, std::size_t k, Particles& out);
+
+struct ShInput {
+  std::unique_ptr<nc::Reader> file;
+  Case kase;
+  Grid grid;
+  std::vector<double> time, mass_retained, front_s;
+  std::vector<std::uint8_t> solid;
+};
+// The grid is the file's s, y; InputError unless they are the cell centres of `make_grid`
+// over the chute of `expected` (the DEM's case).
+ShInput open_sh(const std::filesystem::path& path, const std::vector<std::string>& overrides);
+void check_grid(const ShInput& sh, const Case& expected);
+void read_sh(const ShInput& sh, std::size_t k, ShFields& out);
+
+// Linear interpolation weights in a sorted time series: value = (1 - w) a[k] + w a[k + 1].
+struct Bracket {
+  std::size_t k;
+  double w;
+};
+Bracket bracket(std::span<const double> times, double t);
+double interpolate(std::span<const double> series, const Bracket& b);
+
+// The comparison times: the DEM records inside the SH time range. InputError if none;
+// `exact` tells whether each has an SH record at the same time (1e-6 s).
+struct TimeMatch {
+  std::vector<std::size_t> dem_records;
+  bool exact = true;
+};
+TimeMatch match_times(std::span<const double> dem, std::span<const double> sh, const std::string& dem_name,
+                      const std::string& sh_name);
+
+}  // namespace cf::compare

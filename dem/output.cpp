@@ -1,0 +1,212 @@
+#include "dem/output.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace cf::dem {
+
+namespace {
+
+nc::VarSpec spec(std::string name, nc_type type, std::vector<std::string> dims, std::string units,
+                 std::string long_name, std::string standard_name = "", std::vector<std::size_t> chunks = {}) {
+  nc::VarSpec v;
+  v.name = std::move(name);
+  v.type = type;
+  v.dims = std::move(dims);
+  v.units = std::move(units);
+  v.long_name = std::move(long_name);
+  v.standard_name = std::move(standard_name);
+  v.chunks = std::move(chunks);
+  return v;
+}
+
+struct Field {
+  const char* name;
+  const char* units;
+  const char* long_name;
+  const char* standard_name;
+};
+
+// Per-particle float fields, in the order write_record fills them.
+const Field float_fields[] = {
+    {"x", "m", "position X (horizontal downslope), lab frame", ""},
+    {"y", "m", "position Y (across the chute), lab frame", ""},
+    {"z", "m", "position Z (vertical up), lab frame", ""},
+    {"u", "m s-1", "velocity along X, lab frame", ""},
+    {"v", "m s-1", "velocity along Y, lab frame", ""},
+    {"w", "m s-1", "velocity along Z, lab frame", ""},
+    {"omega_x", "rad s-1", "angular velocity about X", ""},
+    {"omega_y", "rad s-1", "angular velocity about Y", ""},
+    {"omega_z", "rad s-1", "angular velocity about Z", ""},
+    {"s", "m", "arc length along the chute profile", ""},
+    {"n", "m", "distance from the chute surface along its normal", ""},
+    {"base_force_s", "N", "force from the chute surface on the particle, along s", ""},
+    {"base_force_y", "N", "force from the chute surface on the particle, along y", ""},
+    {"base_force_n", "N", "force from the chute surface on the particle, along the normal n", ""},
+};
+constexpr std::size_t n_float = sizeof(float_fields) / sizeof(float_fields[0]);
+
+}  // namespace
+
+Scalars scalars(const System& s, const Case& c) {
+  const Particles& p = s.p;
+  const Chute& ch = *s.walls.chute;
+  Scalars r;
+  r.front_s = -1e30;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.active[i]) continue;
+    const double v2 = dot(p.velocity[i], p.velocity[i]);
+    r.kinetic_energy += 0.5 * p.mass[i] * v2;
+    if (p.inv_inertia[i] > 0) r.kinetic_energy += 0.5 / p.inv_inertia[i] * dot(p.omega[i], p.omega[i]);
+    r.mass_on_chute += p.mass[i];
+    const ChutePoint q = ch.to_chute(to_vec3(p.position[i]));
+    if (q.s <= ch.length()) r.front_s = std::max(r.front_s, q.s);
+    if (c.dam.present && in_retained_region(c, q.s, q.y) && v2 < c.output.rest_speed * c.output.rest_speed)
+      r.mass_retained += p.mass[i];
+  }
+  if (r.front_s < -1e29) r.front_s = 0.0;
+  return r;
+}
+
+DemOutput open_output(const std::filesystem::path& path, const Case& c, const System& s, bool append,
+                      const std::string& note) {
+  DemOutput out;
+  const std::size_t n = s.p.size();
+  out.buffer.resize(n);
+  out.ibuffer.resize(n);
+  out.bbuffer.resize(n);
+  if (append) {
+    out.writer = std::make_unique<nc::Writer>(path, nc::Append{});
+    return out;
+  }
+  out.writer = std::make_unique<nc::Writer>(path);
+  nc::Writer& w = *out.writer;
+  w.dim("time", 0);
+  w.dim("particle", n);
+  const std::vector<std::size_t> chunk{1, n};
+  w.var(spec("time", NC_DOUBLE, {"time"}, "s", "simulated time since the release", "time"));
+  const int pid = w.var(spec("particle_id", NC_INT, {"particle"}, "1", "particle id"));
+  w.att(pid, "cf_role", "trajectory_id");
+  w.var(spec("diameter", NC_DOUBLE, {"particle"}, "m", "particle diameter"));
+  w.var(spec("mass", NC_DOUBLE, {"particle"}, "kg", "particle mass"));
+  for (const Field& f : float_fields)
+    w.var(spec(f.name, NC_FLOAT, {"time", "particle"}, f.units, f.long_name, "", chunk));
+  w.var(spec("contacts", NC_INT, {"time", "particle"}, "1", "coordination number (particles and walls)", "", chunk));
+  const int act = w.var(
+      spec("active", NC_BYTE, {"time", "particle"}, "1", "1 while on the chute, 0 once removed at its end", "", chunk));
+  w.att(act, "flag_values", "0 1");
+  w.var(spec("kinetic_energy", NC_DOUBLE, {"time"}, "J", "kinetic energy (translation and rotation) of the particles"));
+  w.var(spec("mass_on_chute", NC_DOUBLE, {"time"}, "kg", "mass of the particles not removed at the chute end"));
+  w.var(spec("mass_retained", NC_DOUBLE, {"time"}, "kg",
+             "mass in the retained region upstream of the dam slower than output.rest_speed"));
+  w.var(spec("front_s", NC_DOUBLE, {"time"}, "m", "largest s of an active particle on the chute"));
+  w.standard_attributes(c, "chuteflow DEM simulation");
+  w.att("featureType", "trajectory");
+  w.att("time_step", s.model.dt);
+  w.att("particle_count", static_cast<long long>(n));
+  w.att("frames",
+        "x, y, z, u, v, w, omega_*: lab frame (X downslope horizontal, Y across, Z up); "
+        "s, n and base_force_*: chute frame (s along the profile, y = Y, n along the surface normal)");
+  w.att("release", note);
+  w.end_define();
+  std::vector<double> d(n), mass(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.ibuffer[i] = s.p.id[i];
+    d[i] = 2.0 * s.p.radius[i];
+    mass[i] = s.p.mass[i];
+  }
+  w.put(w.id("particle_id"), out.ibuffer.data());
+  w.put(w.id("diameter"), d.data());
+  w.put(w.id("mass"), mass.data());
+  return out;
+}
+
+void write_record(DemOutput& out, std::size_t rec, const System& s, const Case& c) {
+  nc::Writer& w = *out.writer;
+  const Particles& p = s.p;
+  const Chute& ch = *s.walls.chute;
+  const std::size_t n = p.size();
+  const std::vector<std::size_t> start{rec, 0}, count{1, n};
+  const std::vector<std::size_t> t0{rec}, t1{1};
+  auto put_field = [&](const char* name, auto&& value) {
+    for (std::size_t i = 0; i < n; ++i) out.buffer[i] = static_cast<float>(value(i));
+    w.put(w.id(name), start, count, out.buffer.data());
+  };
+  put_field("x", [&](std::size_t i) { return p.position[i].x; });
+  put_field("y", [&](std::size_t i) { return p.position[i].y; });
+  put_field("z", [&](std::size_t i) { return p.position[i].z; });
+  put_field("u", [&](std::size_t i) { return p.velocity[i].x; });
+  put_field("v", [&](std::size_t i) { return p.velocity[i].y; });
+  put_field("w", [&](std::size_t i) { return p.velocity[i].z; });
+  put_field("omega_x", [&](std::size_t i) { return p.omega[i].x; });
+  put_field("omega_y", [&](std::size_t i) { return p.omega[i].y; });
+  put_field("omega_z", [&](std::size_t i) { return p.omega[i].z; });
+  std::vector<ChutePoint> q(n);
+  for (std::size_t i = 0; i < n; ++i) q[i] = ch.to_chute(to_vec3(p.position[i]));
+  put_field("s", [&](std::size_t i) { return q[i].s; });
+  put_field("n", [&](std::size_t i) { return q[i].n; });
+  std::vector<Vec3> fb(n);
+  for (std::size_t i = 0; i < n; ++i) fb[i] = ch.vector_to_chute(q[i].s, to_vec3(p.base_force[i]));
+  put_field("base_force_s", [&](std::size_t i) { return fb[i][0]; });
+  put_field("base_force_y", [&](std::size_t i) { return fb[i][1]; });
+  put_field("base_force_n", [&](std::size_t i) { return fb[i][2]; });
+  for (std::size_t i = 0; i < n; ++i) out.ibuffer[i] = p.contacts[i];
+  w.put(w.id("contacts"), start, count, out.ibuffer.data());
+  for (std::size_t i = 0; i < n; ++i) out.bbuffer[i] = p.active[i];
+  w.put(w.id("active"), start, count, out.bbuffer.data());
+  const Scalars sc = scalars(s, c);
+  const double t = s.time;
+  w.put(w.id("time"), t0, t1, &t);
+  w.put(w.id("kinetic_energy"), t0, t1, &sc.kinetic_energy);
+  w.put(w.id("mass_on_chute"), t0, t1, &sc.mass_on_chute);
+  w.put(w.id("mass_retained"), t0, t1, &sc.mass_retained);
+  w.put(w.id("front_s"), t0, t1, &sc.front_s);
+  static_assert(n_float == 14);
+}
+
+void write_vtk(const std::filesystem::path& dir, std::size_t rec, const System& s) {
+  const Particles& p = s.p;
+  std::filesystem::create_directories(dir / "vtk");
+  std::string text;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) n += p.active[i] ? 1 : 0;
+  text += fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
+      "<UnstructuredGrid><Piece NumberOfPoints=\"{}\" NumberOfCells=\"0\">\n<Points>\n"
+      "<DataArray type=\"Float32\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+      n);
+  auto each = [&](auto&& f) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.active[i]) f(i);
+  };
+  each([&](std::size_t i) { text += fmt::format("{} {} {}\n", p.position[i].x, p.position[i].y, p.position[i].z); });
+  text +=
+      "</DataArray>\n</Points>\n<PointData Scalars=\"diameter\" Vectors=\"velocity\">\n"
+      "<DataArray type=\"Float32\" Name=\"diameter\" format=\"ascii\">\n";
+  each([&](std::size_t i) { text += fmt::format("{}\n", 2.0 * p.radius[i]); });
+  text += "</DataArray>\n<DataArray type=\"Float32\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  each([&](std::size_t i) { text += fmt::format("{} {} {}\n", p.velocity[i].x, p.velocity[i].y, p.velocity[i].z); });
+  text += "</DataArray>\n<DataArray type=\"Int32\" Name=\"contacts\" format=\"ascii\">\n";
+  each([&](std::size_t i) { text += fmt::format("{}\n", p.contacts[i]); });
+  text +=
+      "</DataArray>\n</PointData>\n<Cells>\n"
+      "<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\"></DataArray>\n"
+      "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\"></DataArray>\n"
+      "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\"></DataArray>\n"
+      "</Cells>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
+  nc::write_text_atomic(dir / "vtk" / fmt::format("dem_{:04d}.vtu", rec), text);
+}
+
+void write_pvd(const std::filesystem::path& dir, const std::vector<double>& times) {
+  std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (std::size_t k = 0; k < times.size(); ++k)
+    text += fmt::format("<DataSet timestep=\"{}\" file=\"vtk/dem_{:04d}.vtu\"/>\n", times[k], k);
+  text += "</Collection>\n</VTKFile>\n";
+  nc::write_text_atomic(dir / "dem.pvd", text);
+}
+
+}  // namespace cf::dem

@@ -1,0 +1,37 @@
+#pragma once
+// DIR/dem.nc (the contract of the DEM issue; docs/dem.md): dimensions time (unlimited) and
+// particle; per-particle fields in float32; scalars per time; VTK files on request.
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "core/case.hpp"
+#include "core/netcdf.hpp"
+#include "dem/system.hpp"
+
+namespace cf::dem {
+
+struct Scalars {
+  double kinetic_energy = 0, mass_on_chute = 0, mass_retained = 0, front_s = 0;
+};
+// Kinetic energy (translation and rotation) of the active particles, their mass, the mass in
+// the retained region slower than rest_speed, and the largest s of an active particle.
+Scalars scalars(const System& s, const Case& c);
+
+struct DemOutput {
+  std::unique_ptr<nc::Writer> writer;
+  std::vector<float> buffer;
+  std::vector<int> ibuffer;
+  std::vector<signed char> bbuffer;
+};
+
+// A new dem.nc (static fields written), or the existing one continued (resume).
+DemOutput open_output(const std::filesystem::path& path, const Case& c, const System& s, bool append,
+                      const std::string& note);
+void write_record(DemOutput& out, std::size_t record, const System& s, const Case& c);
+// VTK XML unstructured grid of the active particles: DIR/vtk/dem_NNNN.vtu; the collection
+// DIR/dem.pvd lists the records 0..records-1 at their times.
+void write_vtk(const std::filesystem::path& dir, std::size_t record, const System& s);
+void write_pvd(const std::filesystem::path& dir, const std::vector<double>& times);
+
+}  // namespace cf::dem

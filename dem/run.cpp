@@ -1,0 +1,177 @@
+// The driver of `chuteflow dem`: release (settled cap or particles file), then the flowing
+// phase as a loop of steps with records, checkpoints and failure handling around it.
+#include "dem/run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "dem/neighbours.hpp"
+#include "dem/output.hpp"
+#include "dem/release.hpp"
+#include "dem/state_io.hpp"
+#include "dem/step.hpp"
+
+namespace cf::dem {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// What a checkpoint depends on: everything but the end time and the run's bookkeeping.
+std::string run_key(const Case& c) {
+  return state_key(c, {"chute", "dam", "release", "material", "dem", "output"},
+                   {"threads", "max_speed", "end_time", "checkpoint_interval", "vtk"});
+}
+
+// The released state at t = 0: from the particles file, the cache, or a fresh settling.
+std::string release(const Case& c, const Settings& st, const Chute& chute, System& s, const RunOptions& o) {
+  if (c.release.kind == ReleaseKind::particles) {
+    read_particles_file(c.release.particles_file, c.material.density, s.p);
+    return fmt::format("{} particles from {}", s.p.size(), c.release.particles_file.string());
+  }
+  const auto cache = o.out_dir / "settled.nc";
+  const std::string key = settled_key(c);
+  if (std::filesystem::exists(cache)) {
+    System cached;
+    cached.model = s.model;
+    cached.nl.skin = s.nl.skin;
+    const StateInfo info = read_state(cache, cached);
+    if (info.key == key) {
+      o.log.info("dem: reusing the settled cap {} ({})", cache.string(), info.note);
+      s.p = std::move(cached.p);
+      return info.note;
+    }
+    o.log.info("dem: {} is of another release, material or contact model; settling anew", cache.string());
+  }
+  const auto t0 = Clock::now();
+  const SettleReport r = settle_cap(c, st, chute, s, o.log);
+  const std::string note = fmt::format("{}; {:.1f} s wall time", r.text(), seconds_since(t0));
+  o.log.info("dem: {}", note);
+  write_state(cache, c, s, {key, 0, 0.0, note}, "chuteflow DEM settled cap");
+  return note;
+}
+
+std::vector<long> record_steps(const Case& c, double dt) {
+  std::vector<long> steps;
+  for (const double t : c.output_times()) {
+    const long k = std::lround(t / dt);
+    if (steps.empty() || k > steps.back()) steps.push_back(k);
+  }
+  return steps;
+}
+
+// The state of the checkpoint, checked against the case.
+StateInfo resume(const Case& c, const Chute& chute, System& s, const RunOptions& o) {
+  const auto dem_path = o.out_dir / "dem.nc", ckpt_path = o.out_dir / "checkpoint.nc";
+  if (!std::filesystem::exists(ckpt_path))
+    throw InputError(fmt::format("--resume: {} not found (run without --resume first)", ckpt_path.string()));
+  if (!std::filesystem::exists(dem_path))
+    throw InputError(fmt::format("--resume: {} not found next to the checkpoint", dem_path.string()));
+  s.walls = make_walls(chute, c);
+  const StateInfo info = read_state(ckpt_path, s);
+  if (info.key != run_key(c))
+    throw InputError(
+        fmt::format("--resume: {} was written for another case (only output.end_time, "
+                    "checkpoint_interval, vtk and dem.threads may change on resume)",
+                    ckpt_path.string()));
+  o.log.info("dem: resuming from {} at t = {:.4f} s", ckpt_path.string(), s.time);
+  return info;
+}
+
+// The released state at t = 0 with the walls of the flow and its forces.
+StateInfo fresh_start(const Case& c, const Settings& st, const Chute& chute, System& s, const RunOptions& o) {
+  StateInfo info{run_key(c), 0, 0.0, release(c, st, chute, s, o)};
+  s.walls = make_walls(chute, c);
+  s.time = 0.0;
+  s.step = 0;
+  build_neighbours(s.p, s.nl);
+  compute_forces(s);
+  return info;
+}
+
+}  // namespace
+
+void run(const Case& c, const Settings& st, const RunOptions& o) {
+  if (st.threads > 0) omp_set_num_threads(static_cast<int>(st.threads));
+  const Chute chute = c.chute_geometry();
+  System s;
+  s.model = make_model(c, st);
+  s.nl.skin = st.neighbour_skin;
+  const auto dem_path = o.out_dir / "dem.nc", ckpt_path = o.out_dir / "checkpoint.nc";
+  StateInfo info = o.resume ? resume(c, chute, s, o) : fresh_start(c, st, chute, s, o);
+  if (!s.walls.cap || s.walls.cap_lift > 1.0) s.walls.cap = false;
+  const std::vector<long> steps = record_steps(c, s.model.dt);
+  const long end_step = std::lround(c.output.end_time / s.model.dt);
+  const auto wall0 = Clock::now();
+  const double wall_before = info.wall_time;
+  auto checkpoint = [&](DemOutput& out, bool reopen) {
+    out.writer->commit();
+    info.wall_time = wall_before + seconds_since(wall0);
+    write_state(ckpt_path, c, s, info, "chuteflow DEM checkpoint");
+    if (reopen) out = open_output(dem_path, c, s, true, info.note);
+  };
+
+  DemOutput out = open_output(dem_path, c, s, o.resume, info.note);
+  if (!o.resume && !steps.empty() && steps[0] == 0) {
+    write_record(out, 0, s, c);
+    info.record = 1;
+    if (c.output.vtk) write_vtk(o.out_dir, 0, s);
+  }
+  if (!o.resume) checkpoint(out, true);
+  const long start_step = s.step;
+  const double n = static_cast<double>(s.p.size());
+  Progress progress(o.log, "dem", s.time, c.output.end_time, "particle-steps/s");
+  auto last_checkpoint = Clock::now();
+  try {
+    while (s.step < end_step) {
+      step(s, st.max_speed);
+      if (s.walls.cap && s.walls.cap_lift > 1.0) s.walls.cap = false;  // lifted clear away
+      const auto rec = static_cast<std::size_t>(info.record);
+      if (rec < steps.size() && s.step == steps[rec]) {
+        write_record(out, rec, s, c);
+        if (c.output.vtk) write_vtk(o.out_dir, rec, s);
+        ++info.record;
+      }
+      if (s.step % 100 == 0) progress.update(s.time, static_cast<double>(s.step - start_step) * n);
+      if (o.should_stop()) {
+        checkpoint(out, false);
+        o.log.info("dem: stopped at t = {:.4f} s; {} and {} written; continue with --resume", s.time, dem_path.string(),
+                   ckpt_path.string());
+        return;
+      }
+      if (seconds_since(last_checkpoint) > c.output.checkpoint_interval) {
+        checkpoint(out, true);
+        last_checkpoint = Clock::now();
+      }
+    }
+  } catch (const RunError& e) {
+    out.writer->commit();
+    write_state(o.out_dir / "failed_state.nc", c, s, info, "chuteflow DEM state at the failure");
+    throw RunError(
+        fmt::format("{}; {} keeps the records so far, {} the last checkpoint, failed_state.nc the "
+                    "state at the failure",
+                    e.what(), dem_path.string(), ckpt_path.string()));
+  }
+  checkpoint(out, false);
+  const double wall = seconds_since(wall0);
+  progress.finish(s.time, static_cast<double>(s.step - start_step) * n);
+  if (c.output.vtk) {
+    std::vector<double> times;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(info.record); ++k)
+      times.push_back(static_cast<double>(steps[k]) * s.model.dt);
+    write_pvd(o.out_dir, times);
+  }
+  const double simulated = s.time - static_cast<double>(start_step) * s.model.dt;
+  o.log.info(
+      "dem: {} particles, {} steps of {:.3g} s in {:.1f} s wall time ({:.1f} s per simulated second, "
+      "{:.3g} particle-steps/s), {} neighbour builds, {} removed at the chute end ({:.3f} kg)",
+      s.p.size(), s.step - start_step, s.model.dt, wall, simulated > 0 ? wall / simulated : 0.0,
+      wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.removed, s.removed_mass);
+}
+
+}  // namespace cf::dem

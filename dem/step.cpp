@@ -1,0 +1,291 @@
+#include "dem/step.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "dem/neighbours.hpp"
+
+namespace cf::dem {
+
+namespace {
+
+// A wall touching particle i: id, distance from the centre, normal towards i, wall velocity.
+struct WallTouch {
+  int id;
+  double distance;
+  V3 normal;
+  V3 velocity;
+};
+
+// Visit the walls that particle i touches (distance < radius), in a fixed order.
+template <class F>
+void for_each_wall(const Walls& w, V3 x, double r, F&& f) {
+  const Chute& ch = *w.chute;
+  const Vec3 xl = to_vec3(x);
+  if (w.surface && std::abs(x.y) <= 0.5 * ch.width()) {
+    const ChutePoint c = ch.to_chute(xl);
+    if (c.n < r && c.n > -r && c.s <= ch.length()) f(WallTouch{wall_surface, c.n, to_v3(ch.normal(c.s)), V3{}});
+  }
+  if (w.side_walls) {
+    const WallDistance d = ch.side_wall_distance(xl);
+    if (d.distance < r) f(WallTouch{x.y >= 0.0 ? wall_side_plus : wall_side_minus, d.distance, to_v3(d.normal), V3{}});
+  }
+  if (w.dam) {
+    const WallDistance d = ch.dam_distance(xl);
+    if (d.distance < r) f(WallTouch{wall_dam, d.distance, to_v3(d.normal), V3{}});
+  }
+  if (w.cap) {
+    const WallDistance d = ch.cap_distance(xl, w.cap_lift);
+    if (d.distance < r) f(WallTouch{wall_cap, d.distance, to_v3(d.normal), w.cap_speed * to_v3(ch.normal(0.0))});
+  }
+}
+
+// The history slot of `partner` among particle i's slots; a new one (spring 0) if absent.
+struct Slots {
+  int* partner;
+  V3* spring;
+  int used;
+  bool touched[max_contacts];
+  bool overflow = false;
+  bool fresh = false;  // the last find() began a contact
+  V3* find(int who) {
+    fresh = false;
+    for (int k = 0; k < used; ++k)
+      if (partner[k] == who) {
+        touched[k] = true;
+        return &spring[k];
+      }
+    fresh = true;
+    if (used == max_contacts) {
+      overflow = true;
+      return nullptr;
+    }
+    partner[used] = who;
+    spring[used] = V3{};
+    touched[used] = true;
+    return &spring[used++];
+  }
+  // Drop the contacts that ended; returns the slots kept.
+  int compact() {
+    int w = 0;
+    for (int k = 0; k < used; ++k)
+      if (touched[k]) {
+        partner[w] = partner[k];
+        spring[w++] = spring[k];
+      }
+    for (int k = w; k < used; ++k) partner[k] = no_partner;
+    return w;
+  }
+};
+
+// In Verlet the force at t(n+1) acts over [t(n+1/2), t(n+3/2)]. A contact that began tau =
+// overlap / approach speed before t(n+1) (tau <= dt) has had its dashpot on for tau + dt/2 by
+// t(n+3/2), and the force at t(n) was zero: the first dashpot force is scaled by 1/2 + tau/dt.
+double first_step_fraction(const ContactGeometry& g, double dt) {
+  const double approach = -dot(g.velocity, g.normal) * dt;
+  return approach > 0.0 ? 0.5 + std::min(1.0, g.overlap / approach) : 1.0;
+}
+
+V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_k)
+  auto one = [alpha](double fk, double vk) { return fk - alpha * std::abs(fk) * (vk > 0 ? 1.0 : vk < 0 ? -1.0 : 0.0); };
+  return {one(f.x, v.x), one(f.y, v.y), one(f.z, v.z)};
+}
+
+// Forces and torque on particle i from its partners and the walls; false on slot overflow.
+bool particle_forces(System& s, std::size_t i) {
+  Particles& p = s.p;
+  const Model& m = s.model;
+  const double ri = p.radius[i];
+  const V3 xi = p.position[i], vi = p.velocity_star[i], wi = p.omega_star[i];
+  Slots slots{&p.partner[i * max_contacts], &p.spring[i * max_contacts], p.used[i], {}};
+  V3 f = (p.mass[i]) * m.gravity, t{}, base{};
+  int contacts = 0;
+  double load = 0.0;
+  for (int k = s.nl.start[i]; k < s.nl.start[i + 1]; ++k) {
+    const int j = s.nl.index[static_cast<std::size_t>(k)];
+    if (!p.active[j]) continue;
+    const V3 d = xi - p.position[j];
+    const double reach = ri + p.radius[j];
+    const double dist2 = dot(d, d);
+    if (dist2 >= reach * reach) continue;
+    const double dist = std::sqrt(dist2);
+    const V3 n = (1.0 / dist) * d;
+    ContactGeometry g{n, reach - dist, (vi - p.velocity_star[j]) - cross(ri * wi + p.radius[j] * p.omega_star[j], n),
+                      p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), ri * p.radius[j] / reach};
+    V3* spring = slots.find(p.id[j]);
+    if (!spring) return false;
+    if (slots.fresh) g.first_step_fraction = first_step_fraction(g, m.dt);
+    const ContactForce c = contact_force(g, m.particle, *spring, m.dt);
+    f += c.force;
+    t += contact_torque(ri, n, c.force);
+    ++contacts;
+    load += c.normal;
+  }
+  for_each_wall(s.walls, xi, ri, [&](const WallTouch& w) {
+    ContactGeometry g{w.normal, ri - w.distance, (vi - cross(ri * wi, w.normal)) - w.velocity, p.mass[i], ri};
+    V3* spring = slots.find(w.id);
+    if (!spring) return;
+    if (slots.fresh) g.first_step_fraction = first_step_fraction(g, m.dt);
+    const ContactForce c = contact_force(g, m.wall, *spring, m.dt);
+    f += c.force;
+    t += contact_torque(ri, w.normal, c.force);
+    if (w.id == wall_surface) base = c.force;
+    ++contacts;
+    load += c.normal;
+  });
+  if (slots.overflow) return false;
+  p.used[i] = slots.compact();
+  if (m.local_damping > 0.0) {
+    f = local_damping(f, vi, m.local_damping);
+    t = local_damping(t, wi, m.local_damping);
+  }
+  p.force[i] = f;
+  p.torque[i] = t;
+  p.contacts[i] = contacts;
+  p.normal_load[i] = load;
+  p.base_force[i] = base;
+  return true;
+}
+
+}  // namespace
+
+void compute_forces(System& s) {
+  Particles& p = s.p;
+  const std::size_t n = p.size();
+  const double h = 0.5 * s.model.dt;
+#pragma omp parallel for schedule(static) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
+    p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
+  }
+  bool overflow = false;
+#pragma omp parallel for schedule(dynamic, 128) reduction(|| : overflow) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    if (!particle_forces(s, i)) overflow = true;
+  }
+  if (overflow)
+    throw RunError(fmt::format("t = {:.6f} s: a particle has more than {} contacts (overlaps far too large?)", s.time,
+                               max_contacts));
+}
+
+double kick_drift(Particles& p, double dt) {
+  const double h = 0.5 * dt;
+  const std::size_t n = p.size();
+  double vmax2 = 0.0;
+  bool bad = false;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(|| : bad) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
+    const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
+    if (!(v2 == v2)) bad = true;
+    vmax2 = std::max(vmax2, v2);
+  }
+  return bad ? std::nan("") : vmax2;
+}
+
+double rolling_factor(int contacts, double exponent, double dt, double retarding_time) {
+  if (contacts == 0) return 1.0;                                                     // (P7): free rotation
+  const double k = 1.0 / (1.0 + std::pow(static_cast<double>(contacts), exponent));  // (P7)
+  return std::pow(k, dt / retarding_time);                                           // (P8)
+}
+
+void kick_rotate(Particles& p, const Model& m) {
+  const double h = 0.5 * m.dt;
+  double factor[max_contacts + 1];
+  for (int c = 0; c <= max_contacts; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+    if (m.rolling == RollingModel::constraint) {
+      p.omega[i] = factor[p.contacts[i]] * p.omega[i];
+    } else if (m.rolling == RollingModel::torque) {  // (P9): M = -mu_r |F_n| omega / |omega|, never reversing
+      const double w = norm(p.omega[i]);
+      if (w == 0.0) continue;
+      const double dw = m.rolling_friction * p.normal_load[i] * p.inv_inertia[i] * m.dt;
+      p.omega[i] = std::max(0.0, 1.0 - dw / w) * p.omega[i];
+    }
+  }
+}
+
+long remove_outflow(System& s) {
+  if (!s.walls.remove_at_end) return 0;
+  const Chute& ch = *s.walls.chute;
+  Particles& p = s.p;
+  const std::size_t n = p.size();
+  long leaving = 0;
+#pragma omp parallel for schedule(static) reduction(+ : leaving) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    const ChutePoint c = ch.to_chute(to_vec3(p.position[i]));
+    const bool past_end = c.s > ch.length() + p.radius[i];
+    const bool fell_off = c.n < -0.05 || std::abs(c.y) > 0.5 * ch.width() + 0.05;
+    if (past_end || fell_off) {
+      p.active[i] = 2;  // leaving: removed below, in index order
+      ++leaving;
+    }
+  }
+  if (leaving == 0) return 0;
+  long removed = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.active[i] != 2) continue;
+    p.active[i] = 0;
+    p.velocity[i] = p.omega[i] = p.force[i] = p.torque[i] = p.base_force[i] = V3{};
+    p.contacts[i] = 0;
+    p.used[i] = 0;
+    s.removed_mass += p.mass[i];
+    ++removed;
+  }
+  s.removed += removed;
+  return removed;
+}
+
+void step(System& s, double max_speed) {
+  const double dt = s.model.dt;
+  const double v2 = kick_drift(s.p, dt);
+  s.time = static_cast<double>(s.step + 1) * dt;
+  if (!(v2 <= max_speed * max_speed))
+    throw RunError(fmt::format("t = {:.6f} s: {} (the contact stiffness or time step may be wrong)", s.time,
+                               v2 == v2 ? fmt::format("a particle moves at {:.3g} m/s", std::sqrt(v2))
+                                        : std::string("NaN in the particle state")));
+  if (s.walls.cap) s.walls.cap_lift = s.walls.cap_speed * s.time;
+  remove_outflow(s);
+  if (neighbours_stale(s.p, s.nl)) build_neighbours(s.p, s.nl);
+  compute_forces(s);
+  kick_rotate(s.p, s.model);
+  ++s.step;
+}
+
+Energy energy(const System& s) {
+  const Particles& p = s.p;
+  Energy e{0, 0, 0};
+  const double k = s.model.particle.normal_stiffness, kw = s.model.wall.normal_stiffness;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.active[i]) continue;
+    e.kinetic += 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]);
+    if (p.inv_inertia[i] > 0) e.kinetic += 0.5 / p.inv_inertia[i] * dot(p.omega[i], p.omega[i]);
+    e.potential -= p.mass[i] * dot(s.model.gravity, p.position[i]);
+    for (int q = s.nl.start[i]; q < s.nl.start[i + 1]; ++q) {
+      const int j = s.nl.index[static_cast<std::size_t>(q)];
+      if (static_cast<std::size_t>(j) < i || !p.active[j]) continue;
+      const double ov = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
+      if (ov > 0) e.elastic += 0.5 * k * ov * ov;
+    }
+    for_each_wall(s.walls, p.position[i], p.radius[i], [&](const WallTouch& w) {
+      const double ov = p.radius[i] - w.distance;
+      e.elastic += 0.5 * kw * ov * ov;
+    });
+  }
+  return e;
+}
+
+}  // namespace cf::dem

@@ -1,0 +1,32 @@
+#include "dem/system.hpp"
+
+#include <numbers>
+
+namespace cf::dem {
+
+void Particles::resize(std::size_t n) {
+  for (auto* v : {&position, &velocity, &omega, &force, &torque, &base_force, &velocity_star, &omega_star})
+    v->resize(n);
+  for (auto* v : {&radius, &mass, &inv_mass, &inv_inertia, &normal_load}) v->resize(n);
+  id.resize(n);
+  active.resize(n, 1);
+  contacts.resize(n);
+  used.resize(n);
+  partner.resize(n * max_contacts, no_partner);
+  spring.resize(n * max_contacts);
+}
+
+std::size_t Particles::add(V3 x, double r, double density) {
+  const std::size_t i = size();
+  resize(i + 1);
+  position[i] = x;
+  radius[i] = r;
+  mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  inv_mass[i] = 1.0 / mass[i];
+  inv_inertia[i] = 1.0 / (0.4 * mass[i] * r * r);  // solid sphere
+  id[i] = static_cast<int>(i);
+  active[i] = 1;
+  return i;
+}
+
+}  // namespace cf::dem

@@ -1,0 +1,238 @@
+#include "savage_hutter/noc.hpp"
+
+#include <algorithm>
+
+#include "savage_hutter/limiters.hpp"
+#include "savage_hutter/phases.hpp"
+
+namespace cf::sh {
+
+namespace {
+
+State at(const Fields& w, std::size_t k) { return {w.h()[k], w.hu()[k], w.hv()[k]}; }
+
+State slope(Limiter l, const Fields& w, std::size_t k, std::size_t stride) {
+  const double* c[3] = {w.h(), w.hu(), w.hv()};
+  double d[3];
+  for (int i = 0; i < 3; ++i) d[i] = limited_slope(l, c[i][k - stride], c[i][k], c[i][k + stride]);
+  return {d[0], d[1], d[2]};
+}
+
+bool dry_neighbourhood(const Fields& w, std::size_t k, std::size_t nx) {
+  const double* h = w.h();
+  return h[k] == 0.0 && h[k - 1] == 0.0 && h[k + 1] == 0.0 && h[k - nx] == 0.0 && h[k + nx] == 0.0;
+}
+
+void clear(Scratch& sc, std::size_t k) {
+  for (int c = 0; c < 3; ++c) sc.ds[c][k] = sc.dy[c][k] = sc.f[c][k] = sc.g[c][k] = 0.0;
+  sc.ps[k] = sc.py[k] = sc.src_s[k] = sc.src_y[k] = 0.0;
+  sc.active[k] = 0;
+}
+
+// The predictor at one cell (paper-independent: NT 1990 with f' = A(w) w').
+void predict_cell(const Model& m, const Layer& L, const Fields& w, Scratch& sc, double dt, std::size_t ix,
+                  std::size_t k) {
+  const State W = at(w, k);
+  const std::uint8_t f = L.source[k];
+  const State Ds = (f & src_slope_s) ? slope(m.p.limiter, w, k, 1) : State{};
+  const State Dy = (f & src_slope_y) ? slope(m.p.limiter, w, k, m.nx) : State{};
+  const Column& col = L.column[ix];
+  const double dry = m.p.dry_depth;
+  const Velocity U = velocity(W, dry);
+  const double* h = w.h();
+  const std::size_t nx = m.nx;
+  const double du =
+      spreading(velocity(at(w, k - 1), dry).u, h[k - 1] > dry, U.u, velocity(at(w, k + 1), dry).u, h[k + 1] > dry);
+  const double dv =
+      spreading(velocity(at(w, k - nx), dry).v, h[k - nx] > dry, U.v, velocity(at(w, k + nx), dry).v, h[k + nx] > dry);
+  const Pressure P = pressure_coefficients(m.p.k, du, dv, col.cos_zeta);
+  // Jacobians of the fluxes times the slopes.
+  const State fs{Ds.hu, -U.u * U.u * Ds.h + 2.0 * U.u * Ds.hu + P.beta_s * W.h * Ds.h,
+                 -U.u * U.v * Ds.h + U.v * Ds.hu + U.u * Ds.hv};
+  const State gy{Dy.hv, -U.u * U.v * Dy.h + U.v * Dy.hu + U.u * Dy.hv,
+                 -U.v * U.v * Dy.h + 2.0 * U.v * Dy.hv + P.beta_y * W.h * Dy.h};
+  const State S0 = driving_source(W.h, col, L.db_ds[k], L.db_dy[k]);
+  const double ls = 0.5 * dt / m.grid.ds, ly = 0.5 * dt / m.grid.dy;
+  State wp{W.h - ls * fs.h - ly * gy.h, W.hu - ls * fs.hu - ly * gy.hu + 0.5 * dt * S0.hu,
+           W.hv - ls * fs.hv - ly * gy.hv + 0.5 * dt * S0.hv};
+  wp.h = std::max(wp.h, 0.0);
+  wp = apply_friction(wp, 0.5 * dt, m.p.tan_delta, col, dry);
+  const Velocity Up = velocity(wp, dry);
+  const State F = flux_s(wp, Up, P.beta_s), G = flux_y(wp, Up, P.beta_y);
+  const State S = driving_source(wp.h, col, L.db_ds[k], L.db_dy[k]);
+  sc.ds[0][k] = Ds.h, sc.ds[1][k] = Ds.hu, sc.ds[2][k] = Ds.hv;
+  sc.dy[0][k] = Dy.h, sc.dy[1][k] = Dy.hu, sc.dy[2][k] = Dy.hv;
+  sc.f[0][k] = F.h, sc.f[1][k] = F.hu, sc.f[2][k] = F.hv;
+  sc.g[0][k] = G.h, sc.g[1][k] = G.hu, sc.g[2][k] = G.hv;
+  sc.ps[k] = pressure(wp.h, P.beta_s);
+  sc.py[k] = pressure(wp.h, P.beta_y);
+  sc.src_s[k] = S.hu;
+  sc.src_y[k] = S.hv;
+  sc.active[k] = 1;
+}
+
+// Geometry of one target: its four source cells and flags.
+struct Target {
+  std::size_t src[4];  // quarter (a, b) -> source index, a + 2 b
+  std::uint16_t flags;
+  bool open(unsigned q) const { return flags & (1u << q); }
+  bool across(unsigned bit) const { return flags & (1u << bit); }
+};
+
+Target target(const Model& m, const Layer& to, std::size_t ix, std::size_t iy, int offset) {
+  const std::size_t x0 = static_cast<std::size_t>(static_cast<long>(ix) + offset);
+  const std::size_t y0 = static_cast<std::size_t>(static_cast<long>(iy) + offset);
+  const std::size_t base = m.index(x0, y0);
+  return {{base, base + 1, base + m.nx, base + m.nx + 1}, to.target[m.index(ix, iy)]};
+}
+
+bool inactive(const Target& T, const Scratch& sc) {
+  return !(sc.active[T.src[0]] | sc.active[T.src[1]] | sc.active[T.src[2]] | sc.active[T.src[3]]);
+}
+
+// The flux factor of a boundary half edge: theta of the target the mass leaves (1 if none).
+double donor(double mass_flux, double theta_minus, double theta_plus) {
+  return mass_flux > 0 ? theta_minus : mass_flux < 0 ? theta_plus : 1.0;
+}
+
+// Terms of a target are summed per row b of quarters (b = 0, 1) and the two rows added last,
+// so a target and its mirror image in y add the same numbers in the same order.
+//
+// Mass available in the open quarters, and the mass the boundary half edges take out.
+double positivity_factor(const Target& T, const Fields& w, const Scratch& sc, double ls, double ly) {
+  double avail[2] = {0, 0}, out[2] = {0, 0};
+  for (unsigned b = 0; b < 2; ++b) {
+    for (unsigned a = 0; a < 2; ++a) {
+      const unsigned q = a + 2 * b;
+      if (!T.open(q)) continue;
+      const std::size_t k = T.src[q];
+      avail[b] += 0.25 * (w.h()[k] + (a ? -0.25 : 0.25) * sc.ds[0][k] + (b ? -0.25 : 0.25) * sc.dy[0][k]);
+    }
+    const double fl = sc.f[0][T.src[2 * b]], fr = sc.f[0][T.src[1 + 2 * b]];
+    if (T.open(2 * b) && T.across(4 + b) && fl < 0) out[b] -= ls * fl;
+    if (T.open(1 + 2 * b) && T.across(6 + b) && fr > 0) out[b] += ls * fr;
+    for (unsigned a = 0; a < 2; ++a) {
+      const double g = sc.g[0][T.src[a + 2 * b]];
+      if (b == 0 && T.open(a) && T.across(8 + a) && g < 0) out[b] -= ly * g;
+      if (b == 1 && T.open(a + 2) && T.across(10 + a) && g > 0) out[b] += ly * g;
+    }
+  }
+  const double available = avail[0] + avail[1], outgoing = out[0] + out[1];
+  return outgoing > available ? std::max(available, 0.0) / outgoing : 1.0;
+}
+
+void add(double acc[3], const std::vector<double>* v, std::size_t k, double factor) {
+  for (int c = 0; c < 3; ++c) acc[c] += factor * v[c][k];
+}
+
+// The terms of row b of a target (see noc.hpp): its two quarters, their left and right half
+// edges, the s-wall between them, and the y half edge and y-wall of its side.
+void row_terms(const Model& m, const Target& T, const Fields& w, const Scratch& sc, double dt, std::size_t t,
+               unsigned b, double acc[3]) {
+  const double ls = 0.5 * dt / m.grid.ds, ly = 0.5 * dt / m.grid.dy;
+  const double* th = sc.theta.data();
+  for (unsigned a = 0; a < 2; ++a) {
+    const unsigned q = a + 2 * b;
+    if (!T.open(q)) continue;
+    const std::size_t k = T.src[q];
+    const double ss = a ? -0.25 : 0.25, sy = b ? -0.25 : 0.25;
+    acc[0] += 0.25 * (w.h()[k] + ss * sc.ds[0][k] + sy * sc.dy[0][k]);
+    acc[1] += 0.25 * (w.hu()[k] + ss * sc.ds[1][k] + sy * sc.dy[1][k]) + 0.25 * dt * sc.src_s[k];
+    acc[2] += 0.25 * (w.hv()[k] + ss * sc.ds[2][k] + sy * sc.dy[2][k]) + 0.25 * dt * sc.src_y[k];
+  }
+  const std::size_t kl = T.src[2 * b], kr = T.src[1 + 2 * b];
+  if (T.open(2 * b)) {  // left half edge
+    if (T.across(4 + b))
+      add(acc, sc.f, kl, ls * donor(sc.f[0][kl], th[t - 1], th[t]));
+    else
+      acc[1] += ls * sc.ps[kl];
+  }
+  if (T.open(1 + 2 * b)) {  // right half edge
+    if (T.across(6 + b))
+      add(acc, sc.f, kr, -ls * donor(sc.f[0][kr], th[t], th[t + 1]));
+    else
+      acc[1] -= ls * sc.ps[kr];
+  }
+  if (T.open(2 * b) && !T.open(1 + 2 * b)) acc[1] -= ls * sc.ps[kl];  // wall inside the target
+  if (!T.open(2 * b) && T.open(1 + 2 * b)) acc[1] += ls * sc.ps[kr];
+  for (unsigned a = 0; a < 2; ++a) {
+    const unsigned q = a + 2 * b, other = a + 2 * (1 - b);
+    const std::size_t k = T.src[q];
+    if (!T.open(q)) continue;
+    const double side = b == 0 ? 1.0 : -1.0;  // bottom edge adds, top edge subtracts
+    if (T.across(b == 0 ? 8 + a : 10 + a))
+      add(acc, sc.g, k,
+          side * ly * (b == 0 ? donor(sc.g[0][k], th[t - m.nx], th[t]) : donor(sc.g[0][k], th[t], th[t + m.nx])));
+    else
+      acc[2] += side * ly * sc.py[k];
+    if (!T.open(other)) acc[2] -= side * ly * sc.py[k];  // wall inside the target
+  }
+}
+
+// The corrector at one target; theta: positivity factors of the targets.
+State correct_cell(const Model& m, const Target& T, const Fields& w, const Scratch& sc, double dt, std::size_t t) {
+  double r0[3] = {0, 0, 0}, r1[3] = {0, 0, 0};
+  row_terms(m, T, w, sc, dt, t, 0, r0);
+  row_terms(m, T, w, sc, dt, t, 1, r1);
+  int open = 0;
+  for (unsigned q = 0; q < 4; ++q) open += T.open(q);
+  const double scale = 4.0 / open;
+  return {std::max((r0[0] + r1[0]) * scale, 0.0), (r0[1] + r1[1]) * scale, (r0[2] + r1[2]) * scale};  // max: round-off
+}
+
+}  // namespace
+
+void noc_predict(const Model& m, const Layer& L, const Fields& src, Scratch& sc, double dt) {
+  const long ny = static_cast<long>(m.ny);
+#pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
+  for (long iy = 1; iy < ny - 1; ++iy)
+    for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+      const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
+      if (!(L.source[k] & src_fluid) || dry_neighbourhood(src, k, m.nx)) {
+        if (sc.active[k]) clear(sc, k);  // an inactive cell's scratch is already zero
+      } else
+        predict_cell(m, L, src, sc, dt, ix, k);
+    }
+}
+
+void noc_correct(const Model& m, const Layer&, const Layer& to, int offset, const Fields& src, Scratch& sc, double dt,
+                 Fields& dst) {
+  const long ny = static_cast<long>(m.ny);
+  const double ls = 0.5 * dt / m.grid.ds, ly = 0.5 * dt / m.grid.dy;
+#pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
+  for (long iy = 1; iy < ny - 1; ++iy)
+    for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+      const std::size_t t = m.index(ix, static_cast<std::size_t>(iy));
+      double theta = 1.0;
+      if (to.target[t] & tgt_update) {
+        const Target T = target(m, to, ix, static_cast<std::size_t>(iy), offset);
+        if (!inactive(T, sc)) theta = positivity_factor(T, src, sc, ls, ly);
+      }
+      sc.theta[t] = theta;
+    }
+#pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
+  for (long iy = 1; iy < ny - 1; ++iy)
+    for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+      const std::size_t t = m.index(ix, static_cast<std::size_t>(iy));
+      State r{};
+      if (to.target[t] & tgt_update) {
+        const Target T = target(m, to, ix, static_cast<std::size_t>(iy), offset);
+        if (!inactive(T, sc)) r = correct_cell(m, T, src, sc, dt, t);
+      }
+      dst.h()[t] = r.h;
+      dst.hu()[t] = r.hu;
+      dst.hv()[t] = r.hv;
+    }
+}
+
+double noc_double_step(const Model& m, Fields& w, Fields& staggered, Scratch& sc, double dt) {
+  noc_predict(m, m.primary, w, sc, dt);
+  noc_correct(m, m.primary, m.staggered, 0, w, sc, dt, staggered);
+  friction_phase(m, m.staggered, staggered, dt);
+  noc_predict(m, m.staggered, staggered, sc, dt);
+  noc_correct(m, m.staggered, m.primary, -1, staggered, sc, dt, w);
+  friction_phase(m, m.primary, w, dt);
+  return collect_sinks(m, w);
+}
+
+}  // namespace cf::sh

@@ -1,0 +1,136 @@
+#include "savage_hutter/output.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "savage_hutter/phases.hpp"
+
+namespace cf::sh {
+
+namespace {
+const char* scheme_name(Scheme s) { return s == Scheme::noc ? "noc" : "central_upwind"; }
+}  // namespace
+
+std::unique_ptr<Output> open_output(const Case& c, const Settings& st, const Model& m,
+                                    const std::filesystem::path& path) {
+  auto out = std::make_unique<Output>(path);
+  nc::Writer& w = out->file;
+  const Grid& g = m.grid;
+  w.dim("time", 0);
+  w.dim("y", g.ny());
+  w.dim("s", g.ns());
+  const int vs =
+      w.var({"s", NC_DOUBLE, {"s"}, "m", "arc length along the chute profile from the top edge", "", {}, false});
+  const int vy = w.var({"y", NC_DOUBLE, {"y"}, "m", "cross-slope coordinate from the centre line", "", {}, false});
+  const int vX =
+      w.var({"X", NC_DOUBLE, {"s"}, "m", "lab X (horizontal, downslope) of the chute surface", "", {}, false});
+  const int vZ = w.var({"Z", NC_DOUBLE, {"s"}, "m", "lab Z (vertical, up) of the chute surface", "", {}, false});
+  out->time = w.var({"time", NC_DOUBLE, {"time"}, "s", "time since the release", "time", {}, false});
+  const std::vector<std::string> f3 = {"time", "y", "s"};
+  out->h = w.var({"h", NC_FLOAT, f3, "m", "flow depth normal to the chute surface", "", {}, true, false});
+  out->u = w.var({"u", NC_FLOAT, f3, "m s-1", "depth-averaged velocity along s (downslope)", "", {}, true, true});
+  out->v = w.var({"v", NC_FLOAT, f3, "m s-1", "depth-averaged velocity across the chute (y)", "", {}, true, true});
+  out->froude =
+      w.var({"froude", NC_FLOAT, f3, "1", "Froude number |U| / sqrt(g cos(zeta) h) (paper P10)", "", {}, true, true});
+  const int vb =
+      w.var({"b", NC_DOUBLE, {"y", "s"}, "m", "basal topography above the chute surface (cell average)", "", {}, true});
+  const int vsolid = w.var(
+      {"solid", NC_BYTE, {"y", "s"}, "1", "1 where the cell is a solid obstacle (the dam as a wall)", "", {}, true});
+  out->mass = w.var({"mass",
+                     NC_DOUBLE,
+                     {"time"},
+                     "kg",
+                     "mass on the chute: density x bulk_solid_fraction x sum(h dA)",
+                     "",
+                     {},
+                     false});
+  out->outflow = w.var({"mass_outflow",
+                        NC_DOUBLE,
+                        {"time"},
+                        "kg",
+                        "mass that has left the chute (end of the run-out or open sides)",
+                        "",
+                        {},
+                        false});
+  out->retained = w.var({"mass_retained",
+                         NC_DOUBLE,
+                         {"time"},
+                         "kg",
+                         "mass at rest (|U| < output.rest_speed) in the retained region upstream of the dam",
+                         "",
+                         {},
+                         false});
+  out->front = w.var({"front_s", NC_DOUBLE, {"time"}, "m", "largest s with h above sh.dry_depth", "", {}, false});
+  out->time_step = w.var({"time_step", NC_DOUBLE, {"time"}, "s", "last time step before the record", "", {}, false});
+  w.att(vs, "axis", "X");
+  w.att(vy, "axis", "Y");
+  w.att(out->time, "axis", "T");
+  w.att(vsolid, "flag_values", "0, 1");
+  w.att(vsolid, "flag_meanings", "open solid");
+  w.att(out->h, "coordinates", "X Z");
+  w.standard_attributes(c, "chuteflow Savage-Hutter simulation");
+  w.att("scheme", scheme_name(st.scheme));
+  w.att("area_element", "dA = ds dy on the reference surface (thin-layer approximation, also on the transition)");
+  w.att("bulk_density", m.p.bulk_density);
+  w.end_define();
+
+  const Chute chute = c.chute_geometry();
+  std::vector<double> X, Z, b;
+  std::vector<signed char> solid;
+  for (double s : g.s) X.push_back(chute.X(s)), Z.push_back(chute.Z(s));
+  for (std::size_t iy = 2; iy + 2 < m.ny; ++iy)
+    for (std::size_t ix = 2; ix + 2 < m.nx; ++ix) {
+      b.push_back(m.b[m.index(ix, iy)]);
+      solid.push_back(m.kind[m.index(ix, iy)] == cell_solid ? 1 : 0);
+    }
+  w.put(vs, g.s.data());
+  w.put(vy, g.y.data());
+  w.put(vX, X.data());
+  w.put(vZ, Z.data());
+  w.put(vb, b.data());
+  w.put(vsolid, solid.data());
+  const std::size_t n = g.ns() * g.ny();
+  out->buf_h.resize(n);
+  out->buf_u.resize(n);
+  out->buf_v.resize(n);
+  out->buf_fr.resize(n);
+  return out;
+}
+
+void write_record(Output& out, const Case& c, const Solver& S) {
+  const Model& m = S.model;
+  const float fill = std::numeric_limits<float>::quiet_NaN();
+  std::size_t i = 0;
+  for (std::size_t iy = 2; iy + 2 < m.ny; ++iy)
+    for (std::size_t ix = 2; ix + 2 < m.nx; ++ix, ++i) {
+      const std::size_t k = m.index(ix, iy);
+      const State w{S.w.h()[k], S.w.hu()[k], S.w.hv()[k]};
+      out.buf_h[i] = static_cast<float>(w.h);
+      if (w.h <= m.p.dry_depth) {
+        out.buf_u[i] = out.buf_v[i] = out.buf_fr[i] = fill;
+        continue;
+      }
+      const Velocity U = velocity(w, m.p.dry_depth);
+      out.buf_u[i] = static_cast<float>(U.u);
+      out.buf_v[i] = static_cast<float>(U.v);
+      out.buf_fr[i] =
+          static_cast<float>(std::hypot(U.u, U.v) / std::sqrt(gravity * m.primary.column[ix].cos_zeta * w.h));
+    }
+  const std::size_t r = out.records++;
+  const std::vector<std::size_t> start = {r, 0, 0}, count = {1, m.grid.ny(), m.grid.ns()};
+  out.file.put(out.h, start, count, out.buf_h.data());
+  out.file.put(out.u, start, count, out.buf_u.data());
+  out.file.put(out.v, start, count, out.buf_v.data());
+  out.file.put(out.froude, start, count, out.buf_fr.data());
+  const double rho = m.p.bulk_density;
+  const double scalars[6] = {S.t,
+                             rho * volume(m, S.w),
+                             rho * S.outflow,
+                             rho * retained_volume(m, S.w, c.output.rest_speed),
+                             front_position(m, S.w),
+                             S.last_dt};
+  const int ids[6] = {out.time, out.mass, out.outflow, out.retained, out.front, out.time_step};
+  for (int j = 0; j < 6; ++j) out.file.put(ids[j], {r}, {1}, &scalars[j]);
+}
+
+}  // namespace cf::sh

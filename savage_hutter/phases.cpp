@@ -1,0 +1,117 @@
+#include "savage_hutter/phases.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cf::sh {
+
+WaveSpeeds max_wave_speeds(const Model& m, const Fields& w) {
+  const double ks = std::max(m.p.k.s_active, m.p.k.s_passive);
+  const double ky = std::max({m.p.k.y_active[0], m.p.k.y_active[1], m.p.k.y_passive[0], m.p.k.y_passive[1]});
+  double as = 0, ay = 0;
+  const long ny = static_cast<long>(m.ny);
+#pragma omp parallel for reduction(max : as, ay) schedule(static) if (m.cells() > parallel_cells)
+  for (long iy = 2; iy < ny - 2; ++iy)
+    for (std::size_t ix = 2; ix + 2 < m.nx; ++ix) {
+      const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
+      const State s{w.h()[k], w.hu()[k], w.hv()[k]};
+      if (s.h <= 0.0) continue;
+      const Velocity U = velocity(s, m.p.dry_depth);
+      const double g = gravity * m.primary.column[ix].cos_zeta;
+      as = std::max(as, wave_speed(U.u, ks * g, s.h));
+      ay = std::max(ay, wave_speed(U.v, ky * g, s.h));
+    }
+  return {as, ay};
+}
+
+double cfl_step(const Model& m, const WaveSpeeds& a) {
+  const double rate = a.s / m.grid.ds + (m.one_dimensional ? 0.0 : a.y / m.grid.dy);
+  return rate > 0.0 ? m.p.cfl / rate : std::numeric_limits<double>::infinity();
+}
+
+void friction_phase(const Model& m, const Layer& L, Fields& w, double dt) {
+  double* h = w.h();
+  double* hu = w.hu();
+  double* hv = w.hv();
+  const long ny = static_cast<long>(m.ny);
+#pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
+  for (long iy = 1; iy < ny - 1; ++iy)
+    for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+      const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
+      if (!(L.target[k] & tgt_update)) continue;
+      const State s = apply_friction({h[k], hu[k], hv[k]}, dt, m.p.tan_delta, L.column[ix], m.p.dry_depth);
+      hu[k] = s.hu;
+      hv[k] = s.hv;
+    }
+}
+
+double collect_sinks(const Model& m, Fields& w) {
+  double sum = 0;
+  for (std::size_t k = 0; k < m.cells(); ++k) {
+    if (m.kind[k] != cell_sink) continue;
+    sum += w.h()[k];
+    w.h()[k] = w.hu()[k] = w.hv()[k] = 0.0;
+  }
+  return sum * m.cell_area();
+}
+
+double remove_traces(const Model& m, Fields& w) {
+  double sum = 0;
+  double* h = w.h();
+  for (std::size_t k = 0; k < m.cells(); ++k)
+    if (h[k] > 0.0 && h[k] < trace_depth) {
+      sum += h[k];
+      h[k] = w.hu()[k] = w.hv()[k] = 0.0;
+    }
+  return sum * m.cell_area();
+}
+
+namespace {
+template <class F>
+void for_cells(const Model& m, F&& f) {
+  for (std::size_t iy = 2; iy + 2 < m.ny; ++iy)
+    for (std::size_t ix = 2; ix + 2 < m.nx; ++ix) f(ix, iy, m.index(ix, iy));
+}
+}  // namespace
+
+double volume(const Model& m, const Fields& w) {
+  double sum = 0;
+  for_cells(m, [&](std::size_t, std::size_t, std::size_t k) { sum += w.h()[k]; });
+  return sum * m.cell_area();
+}
+
+double retained_volume(const Model& m, const Fields& w, double rest_speed) {
+  double sum = 0;
+  for_cells(m, [&](std::size_t, std::size_t, std::size_t k) {
+    if (!m.retained[k]) return;
+    const Velocity U = velocity({w.h()[k], w.hu()[k], w.hv()[k]}, m.p.dry_depth);
+    if (std::hypot(U.u, U.v) < rest_speed) sum += w.h()[k];
+  });
+  return sum * m.cell_area();
+}
+
+double front_position(const Model& m, const Fields& w) {
+  double front = std::numeric_limits<double>::quiet_NaN();
+  for_cells(m, [&](std::size_t ix, std::size_t, std::size_t k) {
+    if (w.h()[k] > m.p.dry_depth && !(m.grid.s[ix - 2] <= front)) front = m.grid.s[ix - 2];
+  });
+  return front;
+}
+
+double min_depth(const Model& m, const Fields& w) {
+  double lo = std::numeric_limits<double>::infinity();
+  for_cells(m, [&](std::size_t, std::size_t, std::size_t k) { lo = std::min(lo, w.h()[k]); });
+  return lo;
+}
+
+double max_speed(const Model& m, const Fields& w) {
+  double hi = 0;
+  for_cells(m, [&](std::size_t, std::size_t, std::size_t k) {
+    const Velocity U = velocity({w.h()[k], w.hu()[k], w.hv()[k]}, m.p.dry_depth);
+    hi = std::max(hi, std::hypot(U.u, U.v));
+  });
+  return hi;
+}
+
+}  // namespace cf::sh

@@ -1,0 +1,132 @@
+#pragma once
+// Savage-Hutter physics in chute coordinates (REFERENCE.md §3; Gray, Wieland & Hutter 1999;
+// Wang, Hutter & Pudasaini 2004), written once and shared by both schemes. Unknowns per cell:
+// w = (h, hu, hv), h the depth along the surface normal, (u, v) the depth-averaged velocity
+// along s (downslope) and y (across).
+//
+//   d_t h    + d_s(h u)                    + d_y(h v)                    = 0
+//   d_t (hu) + d_s(h u^2 + beta_s h^2 / 2) + d_y(h u v)                  = h S_s
+//   d_t (hv) + d_s(h u v)                  + d_y(h v^2 + beta_y h^2 / 2) = h S_y
+//
+//   beta_s = K_s g cos(zeta),  beta_y = K_y g cos(zeta)
+//   S_s = g sin(zeta) - g cos(zeta) d_s b - (u/|U|) tan(delta) (g cos(zeta) + kappa u^2)
+//   S_y =             - g cos(zeta) d_y b - (v/|U|) tan(delta) (g cos(zeta) + kappa u^2)
+//
+// The Coulomb friction is applied as its own phase (`apply_friction`), in a form that can only
+// reduce |U| and stops the flow exactly; the rest of S is `driving_source`.
+#include <algorithm>
+#include <cmath>
+
+namespace cf::sh {
+
+inline constexpr double gravity = 9.81;  // m/s2, the value the DEM uses
+
+struct State {
+  double h = 0, hu = 0, hv = 0;
+};
+
+// Per column of the grid (the profile depends on s only).
+struct Column {
+  double cos_zeta = 1, sin_zeta = 0, kappa = 0;
+};
+
+struct Velocity {
+  double u = 0, v = 0;
+};
+
+// Velocity of a cell; zero below the wet/dry threshold.
+inline Velocity velocity(const State& w, double dry_depth) {
+  if (w.h <= dry_depth) return {};
+  return {w.hu / w.h, w.hv / w.h};
+}
+
+// Earth pressure coefficients (Savage & Hutter 1989; REFERENCE.md §3), need delta <= phi:
+//   K_s(act/pass) = 2 sec^2(phi) (1 -/+ sqrt(1 - cos^2(phi) sec^2(delta))) - 1
+//   K_y(act/pass) = (K_s + 1 -/+ sqrt((K_s - 1)^2 + 4 tan^2(delta))) / 2
+// active where the flow expands (d_s u >= 0, d_y v >= 0), passive where it contracts.
+inline double earth_pressure_s(double phi, double delta, bool expanding) {
+  const double c = std::cos(phi) / std::cos(delta);
+  const double root = std::sqrt(std::max(0.0, 1.0 - c * c));
+  const double sec2 = 1.0 / (std::cos(phi) * std::cos(phi));
+  return 2.0 * sec2 * (expanding ? 1.0 - root : 1.0 + root) - 1.0;
+}
+
+inline double earth_pressure_y(double k_s, double delta, bool expanding) {
+  const double t = std::tan(delta);
+  const double root = std::sqrt((k_s - 1.0) * (k_s - 1.0) + 4.0 * t * t);
+  return 0.5 * (k_s + 1.0 + (expanding ? -root : root));
+}
+
+// The six coefficients of a model: K active/passive along s and across (K = 1 if isotropic).
+struct EarthPressureTable {
+  double s_active = 1, s_passive = 1;
+  double y_active[2] = {1, 1};   // [s active, s passive] x (y active)
+  double y_passive[2] = {1, 1};  // [s active, s passive] x (y passive)
+};
+
+inline EarthPressureTable earth_pressure_table(double phi, double delta, bool isotropic) {
+  EarthPressureTable k;
+  if (isotropic) return k;
+  k.s_active = earth_pressure_s(phi, delta, true);
+  k.s_passive = earth_pressure_s(phi, delta, false);
+  for (int p = 0; p < 2; ++p) {
+    const double ks = p == 0 ? k.s_active : k.s_passive;
+    k.y_active[p] = earth_pressure_y(ks, delta, true);
+    k.y_passive[p] = earth_pressure_y(ks, delta, false);
+  }
+  return k;
+}
+
+// The sign of d_s u (or d_y v) at a cell from its neighbours; a dry (or solid) neighbour has
+// no velocity, so its side uses the cell's own value (one-sided difference).
+inline double spreading(double u_minus, bool wet_minus, double u, double u_plus, bool wet_plus) {
+  return (wet_plus ? u_plus : u) - (wet_minus ? u_minus : u);
+}
+
+struct Pressure {
+  double beta_s, beta_y;  // K_s g cos(zeta), K_y g cos(zeta)
+};
+
+// K from the signs of d_s u and d_y v at a cell (differences of the neighbours' velocities).
+inline Pressure pressure_coefficients(const EarthPressureTable& k, double du_s, double dv_y, double cos_zeta) {
+  const bool s_act = du_s >= 0.0;
+  const int p = s_act ? 0 : 1;
+  const double ks = s_act ? k.s_active : k.s_passive;
+  const double ky = dv_y >= 0.0 ? k.y_active[p] : k.y_passive[p];
+  return {ks * gravity * cos_zeta, ky * gravity * cos_zeta};
+}
+
+// Physical fluxes along s and across y; `pressure` is the hydrostatic part beta h^2 / 2.
+inline State flux_s(const State& w, const Velocity& U, double beta_s) {
+  return {w.h * U.u, w.h * U.u * U.u + 0.5 * beta_s * w.h * w.h, w.h * U.u * U.v};
+}
+inline State flux_y(const State& w, const Velocity& U, double beta_y) {
+  return {w.h * U.v, w.h * U.u * U.v, w.h * U.v * U.v + 0.5 * beta_y * w.h * w.h};
+}
+inline double pressure(double h, double beta) { return 0.5 * beta * h * h; }
+
+// Largest characteristic speeds: |u| + sqrt(beta_s h) along s, |v| + sqrt(beta_y h) across.
+inline double wave_speed(double velocity, double beta, double h) { return std::abs(velocity) + std::sqrt(beta * h); }
+
+// Gravity along the slope and the basal topography: h (g sin(zeta) - g cos(zeta) d_s b,
+// - g cos(zeta) d_y b); the mass equation has no source.
+inline State driving_source(double h, const Column& c, double db_ds, double db_dy) {
+  return {0.0, h * gravity * (c.sin_zeta - c.cos_zeta * db_ds), -h * gravity * c.cos_zeta * db_dy};
+}
+
+// Coulomb basal friction over a step dt that never reverses the flow (REFERENCE.md §3):
+//   |U|^{n+1} = max(|U*| - dt tan(delta) max(g cos(zeta) + kappa u^2, 0), 0)   along U*.
+// A deposit whose driving force is below the friction comes exactly to rest (|U| = 0).
+inline State apply_friction(const State& w, double dt, double tan_delta, const Column& c, double dry_depth) {
+  if (w.h <= dry_depth) return {w.h, 0.0, 0.0};
+  const double u = w.hu / w.h, v = w.hv / w.h;
+  const double speed = std::sqrt(u * u + v * v);
+  if (speed == 0.0) return {w.h, 0.0, 0.0};
+  const double load = std::max(gravity * c.cos_zeta + c.kappa * u * u, 0.0);
+  const double reduced = speed - dt * tan_delta * load;
+  if (reduced <= 0.0) return {w.h, 0.0, 0.0};
+  const double f = reduced / speed;
+  return {w.h, w.hu * f, w.hv * f};
+}
+
+}  // namespace cf::sh

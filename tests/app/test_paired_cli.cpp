@@ -1,0 +1,103 @@
+// `chuteflow paired` and `sweep` end to end with the real solvers on a tiny case (20
+// particles, 0.02 s, a coarse SH grid): the outputs, the reuse of finished parts, and bad
+// input (exit 2).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  FILE* p = popen((std::string(CHUTEFLOW_EXE) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  return {WEXITSTATUS(pclose(p)), out};
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("chuteflow_pcli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& f, const std::string& text) { std::ofstream(f) << text; }
+
+const std::string tiny =
+    " --set output.end_time=0.02 --set release.particles=20 --set sh.cells_s=64 --set sh.cells_y=16";
+
+}  // namespace
+
+TEST(PairedCli, RunsBothModelsThenReusesWhatIsFinished) {
+  const fs::path d = temp_dir("run");
+  Result r = run("paired --out " + d.string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"dem.nc", "sh.nc", "compare.nc", "report.html", "run_times.toml", "sh.log"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_NE(r.out.find((d / "report.html").string()), std::string::npos) << r.out;
+  const auto dem_time = fs::last_write_time(d / "dem.nc");
+  // The same case again: nothing runs.
+  r = run("paired --out " + d.string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* part : {"dem: reusing", "sh: reusing", "compare: reusing"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << r.out;
+  EXPECT_EQ(fs::last_write_time(d / "dem.nc"), dem_time);
+  // An SH key changed: the DEM output is still valid, the SH and the comparison are redone.
+  r = run("paired --out " + d.string() + tiny + " --set sh.cfl=0.4");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dem: reusing"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("sh: reusing"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("compare: running"), std::string::npos) << r.out;
+  EXPECT_EQ(fs::last_write_time(d / "dem.nc"), dem_time);
+  // No temporary file is left behind.
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  fs::remove_all(d);
+}
+
+TEST(PairedCli, BadInputExitsWith2) {
+  const fs::path d = temp_dir("bad");
+  write(d / "file", "x");
+  Result r = run("paired --out " + (d / "file").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("not a directory"), std::string::npos) << r.out;
+  r = run("paired --out " + (d / "p").string() + " --set dam.hieght=0.04");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("hieght"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "p" / "dem.nc"));
+  // Sweeps: a key that does not exist, an empty list, a DIR that is a file.
+  write(d / "key.toml", "[sweep]\n[sweep.parameters]\n\"dam.hieght\" = [0.02, 0.04]\n");
+  r = run("sweep " + (d / "key.toml").string() + " --out " + (d / "s").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("dam.hieght"), std::string::npos) << r.out;
+  write(d / "empty.toml", "[sweep]\n[sweep.parameters]\n\"dam.height\" = []\n");
+  r = run("sweep " + (d / "empty.toml").string() + " --out " + (d / "s").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("empty list"), std::string::npos) << r.out;
+  write(d / "ok.toml", "[sweep]\n[sweep.parameters]\n\"dam.height\" = [0.04]\n");
+  r = run("sweep " + (d / "ok.toml").string() + " --out " + (d / "file").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("not a directory"), std::string::npos) << r.out;
+  r = run("sweep --out " + (d / "s").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  // Every sweep file in the repository is valid.
+  for (const auto& e : fs::directory_iterator(CHUTEFLOW_SOURCE_DIR "/cases/sweeps")) {
+    r = run("sweep " + e.path().string() + " --out " + (d / "file").string());
+    EXPECT_EQ(r.code, 2) << e.path() << r.out;  // rejected only for the DIR
+    EXPECT_NE(r.out.find("not a directory"), std::string::npos) << e.path() << r.out;
+  }
+  fs::remove_all(d);
+}

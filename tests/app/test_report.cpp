@@ -1,0 +1,100 @@
+// `chuteflow report` on small synthetic files with the contract names (make_fixture.py):
+// nine sections and every figure; missing files or variables give sections that say so.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result shell(const std::string& cmd) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  return {WEXITSTATUS(pclose(p)), out};
+}
+
+fs::path fixture(const std::string& name, const std::string& args = "") {
+  const fs::path d = fs::temp_directory_path() / ("chuteflow_report_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  const Result r =
+      shell("/usr/bin/python3 " CHUTEFLOW_SOURCE_DIR "/tests/app/make_fixture.py " + d.string() + " " + args);
+  EXPECT_EQ(r.code, 0) << r.out;
+  return d;
+}
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST(Report, NineSectionsWithEmbeddedFigures) {
+  const fs::path d = fixture("full");
+  const Result r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("report.html"), std::string::npos);
+  const std::string html = read(d / "report.html");
+  EXPECT_EQ(count(html, "<h2>"), 9);
+  for (const char* s :
+       {"1. The case", "2. Particles and depth", "3. Froude number", "4. Discrepancy and breakdown",
+        "5. Centre-line profiles", "6. Velocity over depth", "7. Time series", "8. Deposits", "9. Metrics"})
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+  // Self-contained: every figure embedded, and the same figures as files.
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(d / "figures")) pngs += e.path().extension() == ".png";
+  EXPECT_GE(pngs, 10);
+  EXPECT_EQ(count(html, "src=\"data:image/png;base64,"), pngs);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  // Nothing is missing but the run times (no paired run made these files).
+  EXPECT_EQ(count(html, "class=missing"), 1) << html.substr(0, 2000);
+  // The paper's case: the experiment's 17.5 % and the metrics of both models side by side.
+  EXPECT_NE(html.find("runout"), std::string::npos);
+  EXPECT_NE(html.find("1.76"), std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST(Report, MissingFilesAndVariablesGiveSectionsThatSaySo) {
+  const fs::path d = fixture("partial", "--without dem.nc --drop profile_u breakdown X Z");
+  Result r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::string html = read(d / "report.html");
+  EXPECT_EQ(count(html, "<h2>"), 9);
+  EXPECT_NE(html.find("Not found in"), std::string::npos);
+  EXPECT_NE(html.find("dem.nc"), std::string::npos);
+  EXPECT_NE(html.find("profile_u in compare.nc"), std::string::npos);
+  EXPECT_NE(html.find("breakdown in compare.nc"), std::string::npos);
+  // An empty directory still gives the nine sections, each saying what it needs.
+  const fs::path e = d / "empty";
+  fs::create_directories(e);
+  r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  html = read(e / "report.html");
+  EXPECT_EQ(count(html, "<h2>"), 9);
+  EXPECT_GE(count(html, "is missing"), 8);
+  // Not a directory: exit 2.
+  EXPECT_EQ(shell(std::string(CHUTEFLOW_EXE) + " report " + (d / "sh.nc").string()).code, 2);
+  fs::remove_all(d);
+}

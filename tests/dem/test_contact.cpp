@@ -1,0 +1,232 @@
+// The contact law on two bodies: restitution and duration of head-on impacts (particle-
+// particle and particle-wall), friction on an inclined plane, the rolling constraint.
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+
+namespace cf::dem {
+namespace {
+
+using namespace test;
+
+struct Impact {
+  double restitution, duration;
+};
+
+// Two equal spheres (d = 5 mm) meet head-on at 0.5 m/s each; the overlap's start and end are
+// interpolated linearly between steps.
+Impact particle_impact(const Model& m0, double fraction) {
+  const Chute chute = plane_chute(0.0);
+  Model m = m0;
+  m.gravity = {};
+  const double r = 0.0025;
+  m.dt = step_for(0.5 * sphere_mass(r), fraction);
+  System s = make_system(chute, m);
+  s.p.add({0.0, 0.0, 0.5}, r, density);
+  s.p.add({0.0052, 0.0, 0.5}, r, density);
+  s.p.velocity[0] = {0.5, 0.0, 0.0};
+  s.p.velocity[1] = {-0.5, 0.0, 0.0};
+  start(s);
+  auto gap = [&] { return norm(s.p.position[1] - s.p.position[0]) - 2 * r; };
+  double t_in = -1, t_out = -1, g_old = gap();
+  for (int k = 0; k < 200000 && t_out < 0; ++k) {
+    step(s);
+    const double g = gap();
+    if (g_old >= 0 && g < 0) t_in = s.time - s.model.dt * g / (g - g_old);
+    if (g_old < 0 && g >= 0) t_out = s.time - s.model.dt * g / (g - g_old);
+    g_old = g;
+  }
+  const double v_out = s.p.velocity[1].x - s.p.velocity[0].x;
+  return {v_out / 1.0, t_out - t_in};
+}
+
+// A sphere hits the plane at 0.5 m/s without gravity (m* = m).
+Impact wall_impact(const Model& m0, double fraction) {
+  const Chute chute = plane_chute(0.0);
+  Model m = m0;
+  m.gravity = {};
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r), fraction);
+  System s = make_system(chute, m);
+  s.walls.surface = true;
+  s.p.add({0.5, 0.0, r + 0.0002}, r, density);
+  s.p.velocity[0] = {0.0, 0.0, -0.5};
+  start(s);
+  double t_in = -1, t_out = -1, g_old = s.p.position[0].z - r;
+  for (int k = 0; k < 200000 && t_out < 0; ++k) {
+    step(s);
+    const double g = s.p.position[0].z - r;
+    if (g_old >= 0 && g < 0) t_in = s.time - s.model.dt * g / (g - g_old);
+    if (g_old < 0 && g >= 0) t_out = s.time - s.model.dt * g / (g - g_old);
+    g_old = g;
+  }
+  return {s.p.velocity[0].z / 0.5, t_out - t_in};
+}
+
+TEST(Restitution, NoTensionFormulaMatchesTheReferenceTable) {
+  // REFERENCE.md §2, from integrating one contact: 0.3 -> 0.397, 0.5 -> 0.550, 0.75 -> 0.763, 0.95 -> 0.9505.
+  EXPECT_NEAR(no_tension_restitution(damping_ratio_paper(0.3)), 0.397, 5e-4);
+  EXPECT_NEAR(no_tension_restitution(damping_ratio_paper(0.5)), 0.550, 5e-4);
+  EXPECT_NEAR(no_tension_restitution(damping_ratio_paper(0.75)), 0.763, 5e-4);
+  EXPECT_NEAR(no_tension_restitution(damping_ratio_paper(0.95)), 0.9505, 5e-5);
+  EXPECT_NEAR(damping_ratio_paper(0.75), 0.0912, 5e-5);  // paper §4
+  for (double e : {0.2, 0.3, 0.75, 0.95, 0.999}) EXPECT_NEAR(no_tension_restitution(exact_damping_ratio(e)), e, 1e-12);
+}
+
+TEST(Restitution, HeadOnImpactsRestituteTheInputWithExactDamping) {
+  for (double e : {0.3, 0.75, 0.95}) {
+    // Verlet's error is O(dt^2): at the automatic step t_c / 20 it is 0.4 % for e = 0.75 and
+    // 0.1 % for 0.95, but 1.9 % for the strongly damped e = 0.3, which needs t_c / 50 (0.3 %).
+    const double fraction = e < 0.5 ? 0.02 : 0.05;
+    const Impact pp = particle_impact(linear_model(e, 0.5), fraction);
+    EXPECT_NEAR(pp.restitution, e, 0.01 * e) << "particle-particle, e = " << e;
+    const Impact pw = wall_impact(linear_model(e, 0.5), fraction);
+    EXPECT_NEAR(pw.restitution, e, 0.01 * e) << "particle-wall, e = " << e;
+  }
+}
+
+TEST(Restitution, PaperDampingRestitutesTheNoTensionPrediction) {
+  for (double e : {0.3, 0.75, 0.95}) {
+    const double predicted = no_tension_restitution(damping_ratio_paper(e));
+    const double fraction = e < 0.5 ? 0.02 : 0.05;  // as above
+    const Impact pp = particle_impact(linear_model(e, 0.5, RestitutionModel::paper), fraction);
+    EXPECT_NEAR(pp.restitution, predicted, 0.01 * predicted) << "e = " << e;
+    const Impact pw = wall_impact(linear_model(e, 0.5, RestitutionModel::paper), fraction);
+    EXPECT_NEAR(pw.restitution, predicted, 0.01 * predicted) << "e = " << e;
+  }
+}
+
+TEST(Restitution, ContactDurationMatchesThePrediction) {
+  const double r = 0.0025;
+  for (double e : {0.3, 0.75, 0.95}) {
+    const double eta = exact_damping_ratio(e);
+    // The zero crossings are interpolated linearly: error O(dt^2), far below 2 % at t_c / 20.
+    const Impact pp = particle_impact(linear_model(e, 0.5), 0.05);
+    const double t_pp = no_tension_contact_duration(eta, std::sqrt(k_n / (0.5 * sphere_mass(r))));
+    EXPECT_NEAR(pp.duration, t_pp, 0.02 * t_pp) << "e = " << e;
+    const Impact pw = wall_impact(linear_model(e, 0.5), 0.05);
+    const double t_pw = no_tension_contact_duration(eta, std::sqrt(k_n / sphere_mass(r)));
+    EXPECT_NEAR(pw.duration, t_pw, 0.02 * t_pw) << "e = " << e;
+  }
+}
+
+TEST(Restitution, HertzMindlinIsElasticWithoutDampingAndDissipatesWithIt) {
+  Model m = linear_model(1.0, 0.5);
+  for (auto* c : {&m.particle, &m.wall}) {
+    c->law = Law::hertz_mindlin;
+    c->effective_modulus = 1e8;  // soft, so that t_c / 20 is not tiny
+    c->effective_shear_modulus = 4e7;
+  }
+  // Without damping the Hertz contact is elastic (Verlet conserves its energy to O(dt^2)).
+  EXPECT_NEAR(particle_impact(m, 0.002).restitution, 1.0, 1e-3);
+  // With beta of (P1) for e = 0.75 the Tsuji form restitutes about e; with no tension somewhat more.
+  m.particle.normal_damping_ratio = damping_ratio_paper(0.75);
+  const double e = particle_impact(m, 0.002).restitution;
+  EXPECT_GT(e, 0.75);
+  EXPECT_LT(e, 0.85);
+}
+
+// A sphere (d = 5 mm) in equilibrium on a plane of inclination zeta; returns the velocity along
+// the slope at t1 and t2 and the displacement at t2.
+struct Slide {
+  double v1, v2, moved;
+};
+Slide on_incline(double zeta_deg, double mu, bool rotation, double t1, double t2) {
+  const Chute chute = plane_chute(zeta_deg);
+  Model m = linear_model(0.75, mu);
+  m.wall.shear_damping_ratio = 0.3;
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.walls.surface = true;
+  const double zeta = deg_to_rad(zeta_deg);
+  const double overlap = sphere_mass(r) * 9.81 * std::cos(zeta) / k_n;
+  s.p.add(to_v3(chute.to_lab({1.0, 0.0, r - overlap})), r, density);
+  if (!rotation) s.p.inv_inertia[0] = 0.0;
+  start(s);
+  const V3 x0 = s.p.position[0], tangent = to_v3(chute.tangent(1.0));
+  Slide out{};
+  while (s.time < t2) {
+    step(s);
+    if (std::abs(s.time - t1) < 0.5 * s.model.dt) out.v1 = dot(s.p.velocity[0], tangent);
+  }
+  out.v2 = dot(s.p.velocity[0], tangent);
+  out.moved = norm(s.p.position[0] - x0);
+  return out;
+}
+
+TEST(Friction, AtRestBelowTheFrictionAngle) {
+  const Slide sl = on_incline(15.0, std::tan(deg_to_rad(20.0)), false, 0.1, 0.3);
+  // The tangential spring deflects by m g sin(zeta) / k_s = 2e-7 m; nothing else moves.
+  EXPECT_LT(sl.moved, 1e-6);
+  EXPECT_LT(std::abs(sl.v2), 1e-5);
+}
+
+TEST(Friction, SlidesWithCoulombAccelerationAboveIt) {
+  const double zeta = deg_to_rad(30.0), mu = std::tan(deg_to_rad(20.0));
+  const Slide sl = on_incline(30.0, mu, false, 0.1, 0.3);
+  const double a = 9.81 * (std::sin(zeta) - mu * std::cos(zeta));
+  EXPECT_NEAR((sl.v2 - sl.v1) / 0.2, a, 0.01 * a);
+}
+
+TEST(Friction, RollsWithoutSlipAtFiveSevenths) {
+  // tan zeta = 0.36 < 7/2 mu: friction suffices for rolling without slip.
+  const double zeta = deg_to_rad(20.0);
+  const Slide sl = on_incline(20.0, std::tan(zeta), true, 0.1, 0.3);
+  const double a = 5.0 / 7.0 * 9.81 * std::sin(zeta);
+  EXPECT_NEAR((sl.v2 - sl.v1) / 0.2, a, 0.01 * a);
+}
+
+TEST(Rolling, ConstraintDecaysOmegaAsKLambdaToTheTOverLambda) {
+  const Chute chute = plane_chute(0.0);
+  Model m = linear_model(0.75, 0.5);
+  m.rolling = RollingModel::constraint;
+  m.rolling_exponent = 0.5;
+  m.retarding_time = 0.01;
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.walls.surface = true;
+  const double overlap = sphere_mass(r) * 9.81 / k_n;
+  s.p.add({0.5, 0.0, r - overlap}, r, density);  // one contact, at rest
+  s.p.add({0.5, 0.2, 0.3}, r, density);          // free flight, no contact
+  s.p.omega[0] = {0.0, 0.0, 10.0};               // spin about the normal: no slip at the contact
+  s.p.omega[1] = {3.0, -2.0, 1.0};
+  start(s);
+  for (int k = 0; k < 2000; ++k) {
+    step(s);
+    ASSERT_EQ(s.p.contacts[0], 1);
+    ASSERT_EQ(s.p.contacts[1], 0);
+  }
+  const double k_lambda = 1.0 / (1.0 + std::pow(1.0, 0.5));                      // (P7), c = 1
+  const double expected = 10.0 * std::pow(k_lambda, s.time / m.retarding_time);  // (P8)
+  EXPECT_NEAR(s.p.omega[0].z, expected, 1e-6 * expected);
+  EXPECT_EQ(s.p.omega[1].x, 3.0);  // free flight keeps omega exactly
+  EXPECT_EQ(s.p.omega[1].y, -2.0);
+  EXPECT_EQ(s.p.omega[1].z, 1.0);
+  EXPECT_NEAR(rolling_factor(4, 1.0, 0.01, 0.01), 0.2, 1e-15);  // 1 / (1 + 4)
+  EXPECT_EQ(rolling_factor(0, 1.0, 0.01, 0.01), 1.0);
+}
+
+TEST(Rolling, TorqueModelSlowsButNeverReverses) {
+  const Chute chute = plane_chute(0.0);
+  Model m = linear_model(0.75, 0.5);
+  m.rolling = RollingModel::torque;
+  m.rolling_friction = 1e-4;  // stops the spin within about 50 steps
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.walls.surface = true;
+  s.p.add({0.5, 0.0, r - sphere_mass(r) * 9.81 / k_n}, r, density);
+  s.p.omega[0] = {0.0, 0.0, 1.0};
+  start(s);
+  // Each step removes mu_r F_n dt / I = mu_r m g dt / (0.4 m r^2) of |omega|.
+  const double dw = m.rolling_friction * 9.81 * m.dt / (0.4 * r * r);
+  step(s);
+  EXPECT_NEAR(s.p.omega[0].z, 1.0 - dw, 1e-3 * dw);
+  for (int k = 0; k < 100; ++k) step(s);
+  EXPECT_EQ(s.p.omega[0].z, 0.0);
+}
+
+}  // namespace
+}  // namespace cf::dem

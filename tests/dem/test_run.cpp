@@ -1,0 +1,219 @@
+// Whole runs: restart gives identical snapshots, bad input stops with exit 2 naming the
+// problem, the CLI writes every contract name of dem.nc with units.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "app/full_case.hpp"
+#include "core/error.hpp"
+#include "core/netcdf.hpp"
+#include "dem/release.hpp"
+#include "dem/run.hpp"
+
+namespace fs = std::filesystem;
+
+namespace cf::dem {
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("chuteflow_dem_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run_shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+Result run_cli(const std::string& args) { return run_shell(std::string(CHUTEFLOW_EXE) + " " + args); }
+
+// A small cap (150 particles) on the default case, short settling.
+std::vector<std::string> small(double end_time) {
+  return {"release.particles=150", "dem.settle_max_time=0.3", "output.interval=0.01",
+          "output.end_time=" + std::to_string(end_time)};
+}
+
+void run_case(const std::vector<std::string>& overrides, const fs::path& dir, bool resume) {
+  const app::FullCase fc = app::load_case("", overrides);
+  RunOptions o;
+  o.out_dir = dir;
+  o.log.verbosity = Verbosity::quiet;
+  o.resume = resume;
+  run(fc.base, fc.dem, o);
+}
+
+TEST(Run, ResumedRunRepeatsTheUninterruptedOneExactly) {
+  const fs::path a = temp_dir("full"), b = temp_dir("halves");
+  run_case(small(0.06), a, false);
+  fs::copy_file(a / "settled.nc", b / "settled.nc");  // and the cache is reused
+  run_case(small(0.03), b, false);
+  run_case(small(0.06), b, true);
+  const nc::Reader ra(a / "dem.nc"), rb(b / "dem.nc");
+  ASSERT_EQ(ra.dim("time"), 7u);
+  ASSERT_EQ(rb.dim("time"), 7u);
+  EXPECT_EQ(ra.get_double("time"), rb.get_double("time"));
+  const std::size_t n = ra.dim("particle");
+  for (const char* v : {"x", "y", "z", "u", "v", "w", "omega_x", "omega_y", "omega_z", "base_force_n"}) {
+    const auto fa = ra.get_float(v, {0, 0}, {7, n}), fb = rb.get_float(v, {0, 0}, {7, n});
+    EXPECT_EQ(fa, fb) << v;
+  }
+  EXPECT_EQ(ra.get_double("kinetic_energy"), rb.get_double("kinetic_energy"));
+  // A resume of another case is refused.
+  EXPECT_THROW(run_case({"release.particles=150", "dem.settle_max_time=0.3", "output.interval=0.01",
+                         "output.end_time=0.08", "material.restitution=0.5"},
+                        b, true),
+               InputError);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+std::string input_error(const std::vector<std::string>& overrides) {
+  try {
+    app::load_case("", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BadInput, NamesTheKeyAndWhatIsAllowed) {
+  EXPECT_NE(input_error({"dem.normal_stiffness=-5"}).find("dem.normal_stiffness"), std::string::npos);
+  EXPECT_NE(input_error({"material.density=0"}).find("material.density"), std::string::npos);
+  const std::string dt = input_error({"dem.time_step=1e-3"});
+  EXPECT_NE(dt.find("dem.time_step"), std::string::npos) << dt;
+  EXPECT_NE(dt.find("contact time"), std::string::npos) << dt;
+  EXPECT_NE(input_error({"material.restitution=0.1"}).find("restitution_model"), std::string::npos);
+}
+
+TEST(BadInput, ParticlesFileWithAMissingColumnOrOverlaps) {
+  const fs::path d = temp_dir("csv");
+  auto error_of = [&](const std::string& text) {
+    std::ofstream(d / "p.csv") << text;
+    Particles p;
+    try {
+      read_particles_file(d / "p.csv", 2900.0, p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string missing = error_of("x,y,z,vx,vy,vz,wx,wy,diameter\n0.3,0,0.01,0,0,0,0,0,0.005\n");
+  EXPECT_NE(missing.find("missing column 'wz'"), std::string::npos) << missing;
+  const std::string short_row = error_of("0.3,0,0.01,0,0,0,0,0,0.005\n");
+  EXPECT_NE(short_row.find("line 1"), std::string::npos) << short_row;
+  const std::string overlap = error_of(
+      "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n0.3,0,0.01,0,0,0,0,0,0,0.005\n"
+      "0.304,0,0.01,0,0,0,0,0,0,0.005\n");
+  EXPECT_NE(overlap.find("lines 2 and 3"), std::string::npos) << overlap;
+  EXPECT_NE(overlap.find("overlap"), std::string::npos) << overlap;
+  EXPECT_EQ(error_of("x,y,z,vx,vy,vz,wx,wy,wz,diameter\n0.3,0,0.01,0,0,0,0,0,0,0.005\n"
+                     "0.306,0,0.01,0,0,0,0,0,0,0.005\n"),
+            "");
+  // Through the CLI: exit 2 with the file named.
+  std::ofstream(d / "case.toml") << "name = \"csv\"\n[chute]\ninclination_deg = 40.0\n[release]\nkind = \"particles\"\n"
+                                    "particles_file = \"p.csv\"\n[output]\nend_time = 0.01\n";
+  std::ofstream(d / "p.csv") << "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n0.3,0,0.01,0,0,0,0,0,0,0.005\n"
+                                "0.304,0,0.01,0,0,0,0,0,0,0.005\n";
+  const Result r = run_cli("dem " + (d / "case.toml").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("p.csv"), std::string::npos) << r.out;
+  fs::remove_all(d);
+}
+
+TEST(Cli, DefaultCaseWritesEveryContractNameWithUnits) {
+  const fs::path d = temp_dir("cli");
+  const Result r = run_cli("dem " CHUTEFLOW_SOURCE_DIR
+                           "/cases/chiou40_P1_h80.toml --set output.end_time=0.3 "
+                           "--set release.particles=300 --set dem.settle_max_time=0.3 --set output.vtk=true -q --out " +
+                           d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nc::Reader nc(d / "dem.nc");
+  for (const char* v : {"time",
+                        "particle_id",
+                        "diameter",
+                        "mass",
+                        "x",
+                        "y",
+                        "z",
+                        "u",
+                        "v",
+                        "w",
+                        "omega_x",
+                        "omega_y",
+                        "omega_z",
+                        "s",
+                        "n",
+                        "contacts",
+                        "base_force_s",
+                        "base_force_y",
+                        "base_force_n",
+                        "active",
+                        "kinetic_energy",
+                        "mass_on_chute",
+                        "mass_retained",
+                        "front_s"}) {
+    ASSERT_TRUE(nc.has_var(v)) << v;
+    EXPECT_FALSE(nc.att_text(v, "units").empty()) << v;
+    EXPECT_FALSE(nc.att_text(v, "long_name").empty()) << v;
+  }
+  EXPECT_EQ(nc.att_text("Conventions"), "CF-1.10");
+  EXPECT_EQ(nc.att_double("particle_count"), 300.0);
+  EXPECT_GT(nc.att_double("time_step"), 0.0);
+  EXPECT_EQ(nc.dim("particle"), 300u);
+  // 0.3 s every 0.02 s (the snapshot 0.28 s is on that grid): 16 records; the front moves down.
+  const auto front = nc.get_double("front_s");
+  ASSERT_EQ(front.size(), 16u);
+  EXPECT_GT(front.back(), front.front() + 0.05);
+  const Result dump = run_shell("ncdump -h " + (d / "dem.nc").string());
+  EXPECT_NE(dump.out.find("base_force_n:units = \"N\""), std::string::npos) << dump.out;
+  EXPECT_TRUE(fs::exists(d / "settled.nc"));
+  EXPECT_TRUE(fs::exists(d / "checkpoint.nc"));
+  EXPECT_TRUE(fs::exists(d / "dem.pvd"));
+  EXPECT_TRUE(fs::exists(d / "vtk" / "dem_0015.vtu"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, ARunawayParticleStopsWithExit3AndKeepsTheOutputs) {
+  const fs::path d = temp_dir("runaway");
+  // Two spheres released on the 40 degree incline exceed 0.3 m/s after about 0.05 s.
+  std::ofstream(d / "p.csv") << "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n0.3,0,0.01,0,0,0,0,0,0,0.005\n"
+                                "0.306,0,0.01,0,0,0,0,0,0,0.005\n";
+  std::ofstream(d / "case.toml") << "name = \"runaway\"\n[chute]\ninclination_deg = 40.0\n[release]\nkind = "
+                                    "\"particles\"\nparticles_file = \"p.csv\"\n[output]\nend_time = 0.3\n"
+                                    "interval = 0.01\n[dem]\nmax_speed = 0.3\n";
+  const Result r = run_cli("dem " + (d / "case.toml").string() + " -q --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("moves at"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(d / "out" / "checkpoint.nc"));
+  EXPECT_TRUE(fs::exists(d / "out" / "failed_state.nc"));
+  const nc::Reader nc(d / "out" / "dem.nc");
+  EXPECT_GE(nc.dim("time"), 2u);  // the records before the failure are kept
+  fs::remove_all(d);
+}
+
+TEST(Cli, CheckExplainsTheRestitutionModelsAndTheRodStiffness) {
+  const Result r = run_cli("check");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("restitutes 0.7626"), std::string::npos) << r.out;  // (P1) without tension
+  EXPECT_NE(r.out.find("restitutes 0.7500"), std::string::npos) << r.out;  // exact
+  EXPECT_NE(r.out.find("1194 N/m"), std::string::npos) << r.out;           // (P4, P5)
+}
+
+}  // namespace
+}  // namespace cf::dem

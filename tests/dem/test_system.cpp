@@ -1,0 +1,227 @@
+// Many-body properties: energy and momentum conservation, dam and cap walls, contact history
+// across neighbour rebuilds, independence of the thread count.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "core/case.hpp"
+#include "dem/release.hpp"
+#include "helpers.hpp"
+
+namespace cf::dem {
+namespace {
+
+using namespace test;
+
+// A dense pack in a small closed cap (radius 2 cm) on a 40 degree plane, random velocities.
+System bouncing_cap(const Chute& chute, const Model& m, long count) {
+  Case c = default_case();
+  c.cap.radius = chute.cap().radius;
+  c.cap.position = chute.cap().position;
+  System s = make_system(chute, m);
+  const double factor = insert_in_cap(c, chute, count, s.p);
+  double m_min = 1e30;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    s.p.radius[i] *= factor;
+    s.p.mass[i] = sphere_mass(s.p.radius[i]);
+    s.p.inv_mass[i] = 1.0 / s.p.mass[i];
+    s.p.inv_inertia[i] = 1.0 / (0.4 * s.p.mass[i] * s.p.radius[i] * s.p.radius[i]);
+    m_min = std::min(m_min, s.p.mass[i]);
+    const double a = 0.37 * static_cast<double>(i);
+    s.p.velocity[i] = {0.3 * std::sin(a), 0.3 * std::cos(1.3 * a), 0.3 * std::sin(2.1 * a)};
+  }
+  s.model.dt = step_for(0.5 * m_min);  // the automatic step: t_c / 20 of the lightest pair
+  s.walls.surface = true;
+  s.walls.cap = true;
+  start(s);
+  return s;
+}
+
+double total(const Energy& e) { return e.kinetic + e.potential + e.elastic; }
+
+TEST(Conservation, EnergyOfAnElasticFrictionlessBouncingPack) {
+  const Chute chute = plane_chute(40.0, false, 0.02);
+  Model m = linear_model(1.0, 0.0);
+  m.particle.normal_damping_ratio = m.wall.normal_damping_ratio = 0.0;
+  System s = bouncing_cap(chute, m, 100);
+  const double e0 = total(energy(s));
+  const double ekin0 = energy(s).kinetic;
+  // Verlet's energy error is bounded, O((w dt)^2) of the elastic energy (w dt = pi / 20 here),
+  // and averages out; a drift would show as a shift between the first and the last tenth.
+  double first = 0.0, last = 0.0, worst = 0.0;
+  const int steps = 100000, every = 100, window = steps / 10 / every;
+  for (int k = 0; k < steps; ++k) {
+    step(s);
+    if (k % every != 0) continue;
+    const double e = total(energy(s)) - e0;
+    worst = std::max(worst, std::abs(e));
+    if (k < steps / 10) first += e / window;
+    if (k >= steps - steps / 10) last += e / window;
+  }
+  // Relative to the kinetic energy that moves the pack (the potential energy's zero is arbitrary).
+  EXPECT_LT(std::abs(last - first) / ekin0, 1e-3) << "drift " << last - first << " J of " << ekin0 << " J";
+  EXPECT_LT(worst / ekin0, 5e-3) << "fluctuation " << worst << " J";
+  EXPECT_GT(s.nl.builds, 10);  // the pack really moved
+}
+
+TEST(Conservation, MomentumWithoutWallsToRoundOff) {
+  const Chute chute = plane_chute(40.0, false, 0.02);
+  Model m = linear_model(0.75, 0.6);
+  m.particle.shear_damping_ratio = 0.2;
+  m.gravity = {};
+  m.rolling = RollingModel::free;
+  System s = bouncing_cap(chute, m, 100);
+  s.walls.surface = s.walls.cap = false;
+  auto momentum = [&] {
+    V3 p{};
+    for (std::size_t i = 0; i < s.p.size(); ++i) p += s.p.mass[i] * s.p.velocity[i];
+    return p;
+  };
+  const V3 p0 = momentum();
+  double scale = 0.0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) scale += s.p.mass[i] * norm(s.p.velocity[i]);
+  for (int k = 0; k < 5000; ++k) step(s);
+  const V3 dp = momentum() - p0;
+  EXPECT_LT(norm(dp), 1e-13 * scale) << "momentum change " << norm(dp) << " of " << scale;
+}
+
+// A sphere sent along -normal at a point of the dam's edge or corner (chute frame offsets).
+V3 rebound(const Chute& chute, ChutePoint on_dam, V3 normal_syn, double speed) {
+  Model m = linear_model(0.75, 0.5);
+  m.gravity = {};
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.walls.dam = true;
+  const double l = 1.0 / norm(normal_syn);
+  const V3 nrm = l * normal_syn;
+  const V3 normal_lab = to_v3(chute.vector_to_lab(0.0, to_vec3(nrm)));
+  const ChutePoint c{on_dam.s + (r + 0.001) * nrm.x, on_dam.y + (r + 0.001) * nrm.y, on_dam.n + (r + 0.001) * nrm.z};
+  s.p.add(to_v3(chute.to_lab(c)), r, density);
+  s.p.velocity[0] = (-speed) * normal_lab;
+  start(s);
+  double closest = 1.0;
+  for (int k = 0; k < 4000; ++k) {
+    step(s);
+    closest = std::min(closest, chute.dam_distance(to_vec3(s.p.position[0])).distance);
+  }
+  EXPECT_GT(closest, 0.0) << "the sphere's centre reached the dam";
+  return s.p.velocity[0];
+}
+
+TEST(Walls, DamEdgeAndCornerReboundAlongTheirNormal) {
+  const Chute chute = plane_chute(40.0, true);
+  const ChuteBox b = chute.dam_box();
+  struct Where {
+    ChutePoint p;
+    V3 n;
+  };
+  const Where cases[] = {
+      {{b.s_min, 0.0, b.n_max}, {-1, 0, 1}},            // upstream top edge
+      {{b.s_min, b.y_min, b.n_max}, {-1, -1, 1}},       // top corner
+      {{b.s_min, b.y_max, 0.5 * b.n_max}, {-1, 1, 0}},  // vertical edge
+  };
+  const double e = 0.75, v = 0.5;
+  for (const Where& w : cases) {
+    const V3 out = rebound(chute, w.p, w.n, v);
+    const V3 n_lab = (1.0 / norm(w.n)) * to_v3(chute.vector_to_lab(0.0, to_vec3(w.n)));
+    EXPECT_GT(dot(out, n_lab) / norm(out), 1.0 - 1e-9) << "rebound not along the normal";
+    EXPECT_NEAR(norm(out), e * v, 0.01 * e * v);
+  }
+}
+
+TEST(Walls, NothingPassesThroughTheDamAtFiveMetresPerSecond) {
+  const Chute chute = plane_chute(40.0, true);
+  const ChuteBox b = chute.dam_box();
+  for (double r : {0.002, 0.003}) {  // the lightest and heaviest spheres
+    Model m = linear_model(0.75, 0.5);
+    m.gravity = {};
+    m.dt = step_for(0.5 * sphere_mass(0.002));
+    System s = make_system(chute, m);
+    s.walls.dam = true;
+    s.p.add(to_v3(chute.to_lab({b.s_min - r - 0.001, 0.0, 0.5 * b.n_max})), r, density);
+    s.p.velocity[0] = 5.0 * to_v3(chute.tangent(0.0));
+    start(s);
+    double closest = 1.0;
+    for (int k = 0; k < 3000; ++k) {
+      step(s);
+      closest = std::min(closest, chute.dam_distance(to_vec3(s.p.position[0])).distance);
+    }
+    // k = 1200 N/m: the largest overlap is v sqrt(m / k) = 1.4 mm (r = 2 mm) and 1.7 mm (r = 3 mm).
+    EXPECT_GT(closest, 0.2 * r);
+    EXPECT_LT(dot(s.p.velocity[0], to_v3(chute.tangent(0.0))), 0.0);  // bounced back
+  }
+}
+
+TEST(Walls, CapHoldsThePackAndLiftsAway) {
+  const Chute chute = plane_chute(40.0, false, 0.02);
+  Model m = linear_model(0.5, 0.5);
+  System s = bouncing_cap(chute, m, 60);
+  for (int k = 0; k < 4000; ++k) step(s);
+  for (std::size_t i = 0; i < s.p.size(); ++i)
+    EXPECT_LT(norm(s.p.position[i] - to_v3(chute.cap_centre())), 0.02) << "particle " << i << " left the cap";
+}
+
+// Particle B pressed against a fixed A, sliding across it, then sticking.
+System history_pair(bool rebuild_every_step, double& spring_len, bool& slid) {
+  const Chute chute = plane_chute(0.0);
+  static const Chute keep = chute;
+  Model m = linear_model(0.75, 0.3);
+  m.particle.shear_damping_ratio = 0.1;
+  m.gravity = {-2.0, 0.3, 0.0};  // pushes B (at +x) into A; across, 0.3 < mu 2: sticks
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(keep, m);
+  s.p.add({0.5, 0.0, 0.5}, r, density);
+  s.p.add({0.5 + 2 * r - sphere_mass(r) * 2.0 / k_n, 0.0, 0.5}, r, density);
+  s.p.inv_mass[0] = s.p.inv_inertia[0] = 0.0;  // A fixed
+  s.p.inv_inertia[1] = 0.0;                    // B does not turn
+  s.p.velocity[1] = {0.0, 0.01, 0.0};          // sliding across A
+  start(s);
+  const double y0 = s.p.position[1].y;
+  for (int k = 0; k < 3000; ++k) {
+    if (rebuild_every_step) build_neighbours(s.p, s.nl);
+    step(s);
+  }
+  // Sliding: B went much further than the spring alone allows (mu F_n / k_s = 1e-7 m).
+  slid = s.p.position[1].y - y0 > 1e-5;
+  spring_len = norm(s.p.spring[1 * max_contacts]);
+  return s;
+}
+
+TEST(History, TangentialSpringSurvivesNeighbourRebuilds) {
+  double len_a = 0, len_b = 0;
+  bool slid_a = false, slid_b = false;
+  const System a = history_pair(false, len_a, slid_a);
+  const System b = history_pair(true, len_b, slid_b);
+  EXPECT_TRUE(slid_a);
+  // Sticking: the spring carries the tangential part of B's load m g at the contact's final normal.
+  const V3 n = (1.0 / norm(a.p.position[1] - a.p.position[0])) * (a.p.position[1] - a.p.position[0]);
+  const V3 g = a.model.gravity;
+  const double load_t = sphere_mass(0.0025) * norm(g - dot(g, n) * n);
+  EXPECT_NEAR(k_n * len_a, load_t, 1e-3 * load_t);
+  EXPECT_LT(std::abs(a.p.velocity[1].y), 1e-4);  // and B has stopped sliding
+  EXPECT_GT(b.nl.builds, 2000);
+  EXPECT_EQ(a.p.position[1].y, b.p.position[1].y);  // the list's order never enters the sums
+  EXPECT_EQ(len_a, len_b);
+}
+
+TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
+  const Chute chute = plane_chute(40.0, false, 0.05);  // 1500 particles: the kernels run in parallel
+  const Model m = linear_model(0.75, 0.5);
+  const int before = omp_get_max_threads();
+  std::vector<V3> x[2];
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    System s = bouncing_cap(chute, m, 1500);
+    for (int k = 0; k < 100; ++k) step(s);
+    x[t - 1] = s.p.position;
+  }
+  omp_set_num_threads(before);
+  for (std::size_t i = 0; i < x[0].size(); ++i) {
+    ASSERT_EQ(x[0][i].x, x[1][i].x);  // each particle sums its own forces in id order
+    ASSERT_EQ(x[0][i].z, x[1][i].z);
+  }
+}
+
+}  // namespace
+}  // namespace cf::dem

@@ -1,0 +1,2 @@
+chuteflow_add_test(test_savage_hutter savage_hutter test_physics.cpp test_exact.cpp test_rest.cpp test_conservation.cpp
+                   test_cli_sh.cpp)

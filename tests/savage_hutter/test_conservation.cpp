@@ -1,0 +1,126 @@
+// Mass balance, positivity, mirror symmetry, and the two obstacle models on the default case.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/geometry_output.hpp"
+#include "helpers.hpp"
+#include "savage_hutter/phases.hpp"
+
+using namespace cf;
+using namespace cf::sh;
+
+namespace {
+
+test::TestCase default_coarse(const std::vector<std::string>& extra) {
+  std::vector<std::string> o = {"sh.cells_s=96", "sh.cells_y=55"};  // 20 mm cells
+  o.insert(o.end(), extra.begin(), extra.end());
+  return test::make_case(std::string(default_case_text()), o);
+}
+
+}  // namespace
+
+TEST(InitialState, TheCapCarriesTheReleasedMass) {
+  auto t = default_coarse({});
+  Solver S = make_solver(t.c, t.s);
+  // mass = density x bulk_solid_fraction x sum(h dA) = released_mass_estimate (kg), to round-off.
+  EXPECT_NEAR(mass(S), released_mass_estimate(t.c), 1e-12 * released_mass_estimate(t.c));
+  EXPECT_NEAR(mass(S), 3.644, 0.001);  // 18,500 particles of 4-6 mm at 2900 kg/m3 (REFERENCE.md §1)
+}
+
+class Balance : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+// Through the impact on the dam (0.6 s): sum(h) dA + outflow constant to 1e-12 relative (the
+// round-off of ~1e4 cell sums per step), h >= 0 after every step, no mass in dam cells.
+TEST_P(Balance, MassConservedDepthNonNegativeNothingInTheDam) {
+  const auto& [scheme, obstacle] = GetParam();
+  auto t = default_coarse({"sh.scheme=" + scheme, "sh.obstacle=" + obstacle});
+  Solver S = make_solver(t.c, t.s);
+  const double v0 = total_volume(S);
+  const Model& m = S.model;
+  while (S.t < 0.6) {
+    step(S, 0.6);
+    ASSERT_GE(min_depth(m, S.w), 0.0) << "t = " << S.t;
+    for (std::size_t k = 0; k < m.cells(); ++k) {
+      ASSERT_TRUE(m.kind[k] != cell_solid || S.w.h()[k] == 0.0) << "t = " << S.t;
+    }
+  }
+  // Without the traces removed below 1e-18 m (which are accounted, and far below 1e-12):
+  std::printf("%s/%s: balance error %.3g, traces removed %.3g (relative)\n", scheme.c_str(), obstacle.c_str(),
+              std::abs(volume(m, S.w) + S.outflow - v0) / v0, S.traces / v0);
+  EXPECT_NEAR(volume(m, S.w) + S.outflow, v0, 1e-12 * v0);
+  EXPECT_NEAR(total_volume(S), v0, 1e-12 * v0);
+  EXPECT_LT(S.traces, 1e-13 * v0);
+  EXPECT_GT(front_position(m, S.w), t.c.dam.position);  // the flow has reached the dam
+}
+
+INSTANTIATE_TEST_SUITE_P(SchemesAndObstacles, Balance,
+                         ::testing::Combine(::testing::Values("noc", "central_upwind"),
+                                            ::testing::Values("wall", "topography")));
+
+class Outflow : public ::testing::TestWithParam<std::string> {};
+
+// A 1 m plane at 35 deg (delta 20): most of a 5 cm reservoir leaves through the end by 1.5 s;
+// the outflow counter closes the balance to 1e-12.
+TEST_P(Outflow, OutflowClosesTheBalance) {
+  auto t = test::make_case(test::plane_case(1.0, 35.0, 35.0, 20.0),
+                           {"sh.cells_s=200", "sh.cells_y=1", "sh.scheme=" + GetParam()});
+  Solver S = make_solver(t.c, t.s);
+  set_state(S, [](double s, double) { return s > 0.1 && s < 0.4 ? 0.05 : 0.0; });
+  const double v0 = total_volume(S);
+  advance_to(S, 1.5);
+  EXPECT_GT(S.outflow, 0.5 * v0);
+  EXPECT_NEAR(volume(S.model, S.w) + S.outflow, v0, 1e-12 * v0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSchemes, Outflow, ::testing::Values("noc", "central_upwind"));
+
+class Symmetry : public ::testing::TestWithParam<std::string> {};
+
+// The default case is symmetric about y = 0; the solution stays so to round-off (the sums of a
+// cell and of its mirror image add the same terms in another order: a few ulps, which the
+// limiters' branches do not amplify over 0.5 s).
+TEST_P(Symmetry, DefaultCaseMirrorSymmetricInY) {
+  auto t = default_coarse({"sh.scheme=" + GetParam()});
+  Solver S = make_solver(t.c, t.s);
+  advance_to(S, 0.5);
+  const Model& m = S.model;
+  double worst = 0, hmax = 0;
+  for (std::size_t iy = 2; iy + 2 < m.ny; ++iy)
+    for (std::size_t ix = 2; ix + 2 < m.nx; ++ix) {
+      const std::size_t k = m.index(ix, iy), km = m.index(ix, m.ny - 1 - iy);
+      worst = std::max({worst, std::abs(S.w.h()[k] - S.w.h()[km]), std::abs(S.w.hv()[k] + S.w.hv()[km])});
+      hmax = std::max(hmax, S.w.h()[k]);
+    }
+  std::printf("%s: max asymmetry %.3g m of max depth %.3g m\n", GetParam().c_str(), worst, hmax);
+  EXPECT_LE(worst, 1e-12 * hmax);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSchemes, Symmetry, ::testing::Values("noc", "central_upwind"));
+
+TEST(Obstacle, WallCellsAreTheDamMaskAndTopographyIsTheDamShape) {
+  auto wall = default_coarse({"sh.obstacle=wall"});
+  auto topo = default_coarse({"sh.obstacle=topography"});
+  const Model mw = make_model(wall.c, wall.s), mt = make_model(topo.c, topo.s);
+  const Chute chute = wall.c.chute_geometry();
+  double volume = 0, bmax = 0;
+  long cells = 0;
+  for (std::size_t iy = 2; iy + 2 < mw.ny; ++iy)
+    for (std::size_t ix = 2; ix + 2 < mw.nx; ++ix) {
+      const std::size_t k = mw.index(ix, iy);
+      const double s = mw.grid.s[ix - 2], y = mw.grid.y[iy - 2];
+      EXPECT_EQ(mw.kind[k] == cell_solid, dam_mask_cell(chute, mw.grid, s, y) == 1);
+      EXPECT_EQ(mt.kind[k], cell_fluid);
+      EXPECT_EQ(mw.b[k], 0.0);
+      const double cover =
+          chute.dam_cover(s - 0.5 * mt.grid.ds, s + 0.5 * mt.grid.ds, y - 0.5 * mt.grid.dy, y + 0.5 * mt.grid.dy);
+      EXPECT_NEAR(mt.b[k], 0.08 * cover, 1e-15);  // the model's y is exactly mirror-symmetric
+      volume += mt.b[k] * mt.cell_area();
+      bmax = std::max(bmax, mt.b[k]);
+      cells += mw.kind[k] == cell_solid;
+    }
+  EXPECT_GT(cells, 0);
+  // The bump holds the dam's volume 0.08 x 0.16 x 0.01 m3 (cell averages of the footprint).
+  EXPECT_NEAR(volume, 0.08 * 0.16 * 0.01, 1e-12);
+  EXPECT_LE(bmax, 0.08);
+}
