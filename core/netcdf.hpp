@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace cf {
@@ -27,6 +28,20 @@ struct VarSpec {
   std::vector<std::size_t> chunks;  // empty: one record of the unlimited dimension, whole otherwise
   bool deflate = true;
   bool fill = false;  // declare _FillValue (NaN for floats) for masked fields
+
+  VarSpec() = default;
+  VarSpec(std::string name_, nc_type type_, std::vector<std::string> dims_, std::string units_, std::string long_name_,
+          std::string standard_name_ = "", std::vector<std::size_t> chunks_ = {}, bool deflate_ = true,
+          bool fill_ = false)
+      : name(std::move(name_)),
+        type(type_),
+        dims(std::move(dims_)),
+        units(std::move(units_)),
+        long_name(std::move(long_name_)),
+        standard_name(std::move(standard_name_)),
+        chunks(std::move(chunks_)),
+        deflate(deflate_),
+        fill(fill_) {}
 };
 
 // Tag of the Writer that continues an existing file.

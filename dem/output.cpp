@@ -11,19 +11,6 @@ namespace cf::dem {
 
 namespace {
 
-nc::VarSpec spec(std::string name, nc_type type, std::vector<std::string> dims, std::string units,
-                 std::string long_name, std::string standard_name = "", std::vector<std::size_t> chunks = {}) {
-  nc::VarSpec v;
-  v.name = std::move(name);
-  v.type = type;
-  v.dims = std::move(dims);
-  v.units = std::move(units);
-  v.long_name = std::move(long_name);
-  v.standard_name = std::move(standard_name);
-  v.chunks = std::move(chunks);
-  return v;
-}
-
 struct Field {
   const char* name;
   const char* units;
@@ -88,22 +75,27 @@ DemOutput open_output(const std::filesystem::path& path, const Case& c, const Sy
   w.dim("time", 0);
   w.dim("particle", n);
   const std::vector<std::size_t> chunk{1, n};
-  w.var(spec("time", NC_DOUBLE, {"time"}, "s", "simulated time since the release", "time"));
-  const int pid = w.var(spec("particle_id", NC_INT, {"particle"}, "1", "particle id"));
+  w.var(nc::VarSpec{"time", NC_DOUBLE, {"time"}, "s", "simulated time since the release", "time"});
+  const int pid = w.var(nc::VarSpec{"particle_id", NC_INT, {"particle"}, "1", "particle id"});
   w.att(pid, "cf_role", "trajectory_id");
-  w.var(spec("diameter", NC_DOUBLE, {"particle"}, "m", "particle diameter"));
-  w.var(spec("mass", NC_DOUBLE, {"particle"}, "kg", "particle mass"));
+  w.var(nc::VarSpec{"diameter", NC_DOUBLE, {"particle"}, "m", "particle diameter"});
+  w.var(nc::VarSpec{"mass", NC_DOUBLE, {"particle"}, "kg", "particle mass"});
   for (const Field& f : float_fields)
-    w.var(spec(f.name, NC_FLOAT, {"time", "particle"}, f.units, f.long_name, "", chunk));
-  w.var(spec("contacts", NC_INT, {"time", "particle"}, "1", "coordination number (particles and walls)", "", chunk));
-  const int act = w.var(
-      spec("active", NC_BYTE, {"time", "particle"}, "1", "1 while on the chute, 0 once removed at its end", "", chunk));
+    w.var(nc::VarSpec{f.name, NC_FLOAT, {"time", "particle"}, f.units, f.long_name, "", chunk});
+  w.var(nc::VarSpec{
+      "contacts", NC_INT, {"time", "particle"}, "1", "coordination number (particles and walls)", "", chunk});
+  const int act = w.var(nc::VarSpec{
+      "active", NC_BYTE, {"time", "particle"}, "1", "1 while on the chute, 0 once removed at its end", "", chunk});
   w.att(act, "flag_values", "0 1");
-  w.var(spec("kinetic_energy", NC_DOUBLE, {"time"}, "J", "kinetic energy (translation and rotation) of the particles"));
-  w.var(spec("mass_on_chute", NC_DOUBLE, {"time"}, "kg", "mass of the particles not removed at the chute end"));
-  w.var(spec("mass_retained", NC_DOUBLE, {"time"}, "kg",
-             "mass in the retained region upstream of the dam slower than output.rest_speed"));
-  w.var(spec("front_s", NC_DOUBLE, {"time"}, "m", "largest s of an active particle on the chute"));
+  w.var(nc::VarSpec{
+      "kinetic_energy", NC_DOUBLE, {"time"}, "J", "kinetic energy (translation and rotation) of the particles"});
+  w.var(nc::VarSpec{"mass_on_chute", NC_DOUBLE, {"time"}, "kg", "mass of the particles not removed at the chute end"});
+  w.var(nc::VarSpec{"mass_retained",
+                    NC_DOUBLE,
+                    {"time"},
+                    "kg",
+                    "mass in the retained region upstream of the dam slower than output.rest_speed"});
+  w.var(nc::VarSpec{"front_s", NC_DOUBLE, {"time"}, "m", "largest s of an active particle on the chute"});
   w.standard_attributes(c, "chuteflow DEM simulation");
   w.att("featureType", "trajectory");
   w.att("time_step", s.model.dt);

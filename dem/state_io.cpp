@@ -11,19 +11,6 @@ namespace cf::dem {
 
 namespace {
 
-nc::VarSpec spec(std::string name, nc_type type, std::vector<std::string> dims, std::string units,
-                 std::string long_name, std::string standard_name = "", std::vector<std::size_t> chunks = {}) {
-  nc::VarSpec v;
-  v.name = std::move(name);
-  v.type = type;
-  v.dims = std::move(dims);
-  v.units = std::move(units);
-  v.long_name = std::move(long_name);
-  v.standard_name = std::move(standard_name);
-  v.chunks = std::move(chunks);
-  return v;
-}
-
 const double* flat(const std::vector<V3>& v) { return &v.data()->x; }
 
 void put_vectors(nc::Writer& w, const char* name, const std::vector<V3>& v, const char* units) {
@@ -74,10 +61,10 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   w.dim("xyz", 3);
   w.dim("slot", static_cast<std::size_t>(max_contacts));
   auto vec = [&](const char* name, const char* units, const char* ln) {
-    w.var(spec(name, NC_DOUBLE, {"particle", "xyz"}, units, ln));
+    w.var(nc::VarSpec{name, NC_DOUBLE, {"particle", "xyz"}, units, ln});
   };
   auto scal = [&](const char* name, nc_type t, const char* units, const char* ln) {
-    w.var(spec(name, t, {"particle"}, units, ln));
+    w.var(nc::VarSpec{name, t, {"particle"}, units, ln});
   };
   vec("position", "m", "position, lab frame");
   vec("velocity", "m s-1", "velocity, lab frame");
@@ -93,8 +80,8 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   scal("active", NC_INT, "1", "1 while on the chute");
   scal("contacts", NC_INT, "1", "coordination number");
   scal("slots_used", NC_INT, "1", "contact history slots in use");
-  w.var(spec("partner", NC_INT, {"particle", "slot"}, "1", "contact partner id (walls negative)"));
-  w.var(spec("spring", NC_DOUBLE, {"particle", "slot", "xyz"}, "m", "tangential spring"));
+  w.var(nc::VarSpec{"partner", NC_INT, {"particle", "slot"}, "1", "contact partner id (walls negative)"});
+  w.var(nc::VarSpec{"spring", NC_DOUBLE, {"particle", "slot", "xyz"}, "m", "tangential spring"});
   w.standard_attributes(c, title);
   w.att("time", s.time);
   w.att("step", static_cast<long long>(s.step));
