@@ -11,6 +11,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <cstdlib>
 #include <thread>
 
 #include "core/error.hpp"
@@ -31,6 +32,10 @@ std::filesystem::path self_exe() {
 }
 
 Child spawn(std::string label, const std::vector<std::string>& argv, const std::filesystem::path& log) {
+  // Children share two cores (the DEM and the SH side by side, or several sweep runs):
+  // OpenMP threads that sleep at barriers instead of spinning keep them from starving each
+  // other. An explicit setting in the environment wins.
+  ::setenv("OMP_WAIT_POLICY", "passive", 0);
   Child c;
   c.label = std::move(label);
   c.log = log;
