@@ -183,15 +183,21 @@ double interpolate(std::span<const double> a, const Bracket& b) {
   return (1.0 - b.w) * a[b.k] + b.w * a[b.k + 1];
 }
 
+double record_time_tolerance(const std::filesystem::path& dem_nc) {
+  const nc::Reader r(dem_nc);
+  return r.has_att("time_step") ? std::max(1e-6, 0.5 * r.att_double("time_step")) : 1e-6;
+}
+
 TimeMatch match_times(std::span<const double> dem, std::span<const double> sh, const std::string& dem_name,
-                      const std::string& sh_name) {
-  constexpr double tol = 1e-6;
+                      const std::string& sh_name, double tol) {
   TimeMatch m;
   for (std::size_t k = 0; k < dem.size(); ++k) {
     if (dem[k] < sh.front() - tol || dem[k] > sh.back() + tol) continue;
     m.dem_records.push_back(k);
     const auto it = std::lower_bound(sh.begin(), sh.end(), dem[k] - tol);
-    if (it == sh.end() || std::abs(*it - dem[k]) > tol) m.exact = false;
+    const bool matched = it != sh.end() && std::abs(*it - dem[k]) <= tol;
+    m.times.push_back(matched ? *it : dem[k]);
+    if (!matched) m.exact = false;
   }
   if (m.dem_records.empty())
     throw InputError(fmt::format("the time ranges do not overlap: {} has t in [{}, {}] s, {} has t in [{}, {}] s",

@@ -60,12 +60,17 @@ Bracket bracket(std::span<const double> times, double t);
 double interpolate(std::span<const double> series, const Bracket& b);
 
 // The comparison times: the DEM records inside the SH time range. InputError if none;
-// `exact` tells whether each has an SH record at the same time (1e-6 s).
+// `exact` tells whether each has an SH record at the same time (within `tolerance`: the DEM
+// writes the step nearest each output time, so half a DEM time step; see
+// record_time_tolerance).
 struct TimeMatch {
   std::vector<std::size_t> dem_records;
+  std::vector<double> times;  // per record: the SH time it matches, else the DEM time
   bool exact = true;
 };
 TimeMatch match_times(std::span<const double> dem, std::span<const double> sh, const std::string& dem_name,
-                      const std::string& sh_name);
+                      const std::string& sh_name, double tolerance = 1e-6);
+// Half the DEM time step stored in dem.nc (global attribute `time_step`), at least 1e-6 s.
+double record_time_tolerance(const std::filesystem::path& dem_nc);
 
 }  // namespace cf::compare

@@ -111,11 +111,10 @@ struct Context {
   const std::vector<std::size_t>& station_cell;
 };
 
-// The named phases of one comparison time: DEM record k -> output record r.
-void compare_record(const Context& x, std::size_t r, std::size_t k, ShAtTime& sh_at, Work& w, PhaseTimes& phases,
-                    nc::Writer& out) {
+// The named phases of one comparison time t: DEM record k -> output record r.
+void compare_record(const Context& x, std::size_t r, std::size_t k, double t, ShAtTime& sh_at, Work& w,
+                    PhaseTimes& phases, nc::Writer& out) {
   const Grid& g = x.sh.grid;
-  const double t = x.dem.time[k];
   Stopwatch clock;
   read_snapshot(x.dem, x.chute, k, w.particles);
   phases.read_dem += clock.lap();
@@ -155,7 +154,7 @@ void run(const std::filesystem::path& dem_nc, const std::filesystem::path& sh_nc
   Case kase = dem.kase;
   const Settings s = read_settings(kase);  // records [compare] in the resolved case
   set_threads(s.threads);
-  const TimeMatch tm = match_times(dem.time, sh.time, dn, sn);
+  const TimeMatch tm = match_times(dem.time, sh.time, dn, sn, record_time_tolerance(dem_nc));
   if (!tm.exact)
     o.log.warn(
         "the output times of {} and {} differ: the SH fields are interpolated linearly in time to the {} "
@@ -174,12 +173,12 @@ void run(const std::filesystem::path& dem_nc, const std::filesystem::path& sh_nc
   ShAtTime sh_at(sh);
   Work w;
   PhaseTimes phases;
-  const double t0 = dem.time[tm.dem_records.front()], t1 = dem.time[tm.dem_records.back()];
+  const double t0 = tm.times.front(), t1 = tm.times.back();
   Progress progress(o.log, "compare", t0, t1, "records/s");
   for (std::size_t r = 0; r < tm.dem_records.size(); ++r) {
     if (o.should_stop()) throw RunError(fmt::format("{}: interrupted; nothing written", out_nc.string()));
-    compare_record(x, r, tm.dem_records[r], sh_at, w, phases, out);
-    progress.update(dem.time[tm.dem_records[r]], static_cast<double>(r + 1));
+    compare_record(x, r, tm.dem_records[r], tm.times[r], sh_at, w, phases, out);
+    progress.update(tm.times[r], static_cast<double>(r + 1));
   }
   const DepositMetrics m = deposit_metrics(g, w.dem.h, w.sh.h, masks.solid, masks.shadow, s.wet_depth);
   write_metrics(out, m, t1);

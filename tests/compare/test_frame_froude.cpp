@@ -133,6 +133,13 @@ TEST(Times, BracketAndMatch) {
   EXPECT_FALSE(m.exact);
   EXPECT_TRUE(match_times(std::vector<double>{0.1, 0.3}, t, "dem", "sh").exact);
   EXPECT_THROW(match_times(std::vector<double>{0.5, 0.6}, t, "dem", "sh"), InputError);
+  // DEM records fall on the step nearest each output time: 4.5e-6 s off is the same time
+  // for a DEM step of 3.16e-5 s (tolerance half a step), not for the default 1e-6 s.
+  const std::vector<double> off{0.1000045, 0.3000045};
+  EXPECT_FALSE(match_times(off, t, "dem", "sh").exact);
+  const TimeMatch snapped = match_times(off, t, "dem", "sh", 0.5 * 3.16e-5);
+  EXPECT_TRUE(snapped.exact);
+  EXPECT_EQ(snapped.times, (std::vector<double>{0.1, 0.3}));  // compare.nc carries sh.nc's times
 }
 
 }  // namespace
