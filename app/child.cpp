@@ -8,10 +8,10 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <fstream>
-#include <cstdlib>
 #include <thread>
 
 #include "core/error.hpp"

@@ -1,10 +1,11 @@
 // chuteflow: DEM and Savage-Hutter simulations of one granular avalanche on one chute, and
 // their comparison. `chuteflow --help` lists the commands.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
 #include <filesystem>
-#include <fmt/format.h>
 #include <functional>
 
 #include "app/commands.hpp"
@@ -52,8 +53,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  CLI::App app{"chuteflow: DEM and Savage-Hutter simulations of a granular avalanche on a laboratory chute "
-               "with a dam, and where the depth-averaged model breaks down"};
+  CLI::App app{
+      "chuteflow: DEM and Savage-Hutter simulations of a granular avalanche on a laboratory chute "
+      "with a dam, and where the depth-averaged model breaks down"};
   app.set_version_flag("--version", fmt::format("chuteflow {} (git {})", CHUTEFLOW_VERSION, CHUTEFLOW_GIT_REVISION));
   app.require_subcommand(1);
   CommonArgs args;
@@ -91,7 +93,8 @@ int main(int argc, char** argv) {
   on(sh, [&] { return run_sh(args); });
 
   auto* compare = app.add_subcommand(
-      "compare", "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from the files");
+      "compare",
+      "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from the files");
   common(compare, nullptr, nullptr);
   compare->add_option("DIR", compare_args.dir, "run directory with dem.nc and sh.nc; compare.nc is written there");
   compare->add_option("--dem", compare_args.dem_file, "DEM output (default DIR/dem.nc)");
