@@ -7,24 +7,14 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/support/cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(CHUTEFLOW_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using Result = cf::test::CliResult;
+Result run(const std::string& args) { return cf::test::run_cli(args); }
 
 // A fresh directory, removed with everything in it when the test ends.
 struct TempDir {

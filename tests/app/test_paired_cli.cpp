@@ -10,22 +10,14 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  FILE* p = popen((std::string(CHUTEFLOW_EXE) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  return {WEXITSTATUS(pclose(p)), out};
-}
+using Result = cf::test::CliResult;
+Result run(const std::string& args) { return cf::test::run_cli(args); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("chuteflow_pcli_" + name + "_" + std::to_string(::getpid()));

@@ -14,26 +14,15 @@
 #include "compare/run.hpp"
 #include "core/netcdf.hpp"
 #include "synthetic.hpp"
+#include "tests/support/cli.hpp"
 
 namespace cf::compare {
 namespace {
 
+using Cli = cf::test::CliResult;
+using cf::test::run_cli;
+
 namespace fs = std::filesystem;
-
-struct Cli {
-  int code;
-  std::string out;
-};
-
-Cli run_cli(const std::string& args) {
-  const std::string cmd = std::string(CHUTEFLOW_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
 
 // The default case (dam 80 mm at P1) with every section resolved, and a block of 2.5 mm
 // particles on the incline moving with a linear profile u = 2 n / H (alpha = 4/3).

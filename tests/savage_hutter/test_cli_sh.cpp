@@ -7,24 +7,14 @@
 #include <string>
 
 #include "core/netcdf.hpp"
+#include "tests/support/cli.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(CHUTEFLOW_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  return {WEXITSTATUS(pclose(p)), out};
-}
+using Result = cf::test::CliResult;
+Result run(const std::string& args) { return cf::test::run_cli(args); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("chuteflow_sh_" + name + "_" + std::to_string(::getpid()));
