@@ -35,9 +35,9 @@ std::vector<DerivedLine> describe_geometry(const Case& c) {
   if (c.dam.present) {
     add("dam", fmt::format("upstream face at s = {:.1f} mm, height {:.1f} mm, width {:.1f} mm, thickness {:.1f} mm",
                            1e3 * c.dam.position, 1e3 * c.dam.height, 1e3 * c.dam.width, 1e3 * c.dam.thickness));
-    add("retained region", fmt::format("s in [{:.1f}, {:.1f}] mm, |y| <= {:.1f} mm, slower than {} m/s",
-                                       1e3 * (c.dam.position - c.output.retained_length), 1e3 * c.dam.position,
-                                       1e3 * (0.5 * c.dam.width + 2 * c.dam.height), c.output.rest_speed));
+    add("retained region",
+        fmt::format("s in [{:.1f}, {:.1f}] mm, |y| <= {:.1f} mm, slower than {} m/s", 1e3 * retained_region_start(c),
+                    1e3 * c.dam.position, 1e3 * (0.5 * c.dam.width + 2 * c.dam.height), c.output.rest_speed));
   } else {
     add("dam", "none");
   }

@@ -271,10 +271,16 @@ double released_bulk_volume(const Case& c) {
   return released_mass_estimate(c) / (c.material.density * c.material.bulk_solid_fraction);
 }
 
+double retained_region_start(const Case& c) {
+  const double start = c.dam.position - c.output.retained_length;
+  if (c.release.kind != ReleaseKind::cap) return start;
+  return std::max(start, c.cap.position + c.cap.radius);  // a dam above the cap: an empty region
+}
+
 bool in_retained_region(const Case& c, double s, double y) {
   if (!c.dam.present) return false;
   const double face = c.dam.position;
-  return s <= face && s >= face - c.output.retained_length && std::abs(y) <= 0.5 * c.dam.width + 2.0 * c.dam.height;
+  return s <= face && s >= retained_region_start(c) && std::abs(y) <= 0.5 * c.dam.width + 2.0 * c.dam.height;
 }
 
 }  // namespace cf

@@ -41,7 +41,7 @@ struct OutputParams {
   double end_time = 8.2;               // s
   double interval = 0.02;              // s between output records
   std::vector<double> snapshot_times;  // always written as well
-  double retained_length = 0.3;        // m upstream of the dam face
+  double retained_length = 0.3;        // m upstream of the dam face (at most; not into the cap)
   double rest_speed = 0.02;            // m/s
   double checkpoint_interval = 300.0;  // s of wall time
   bool vtk = false;
@@ -93,8 +93,13 @@ double released_particle_estimate(const Case& c);
 double released_mass_estimate(const Case& c);
 double released_bulk_volume(const Case& c);
 
-// The retained region (shared by both solvers and the comparison): upstream of the dam's
-// upstream face by at most retained_length along s, |y| <= dam width/2 + 2 dam height.
+// The retained region (shared by both solvers and the comparison): the mass "held back by
+// the dam" (paper §7: 17.5 % of the released mass in the experiment; the dead zone in front of
+// the dam, Fig. 10a). It is upstream of the dam's upstream face by at most retained_length
+// along s, downstream of the cap's lower edge (release kind "cap": the heap at rest in the cap
+// is not held back by the dam), and |y| <= dam width/2 + 2 dam height.
 bool in_retained_region(const Case& c, double s, double y);
+// Its upstream end along s, m: max(dam face - retained_length, cap position + cap radius).
+double retained_region_start(const Case& c);
 
 }  // namespace cf

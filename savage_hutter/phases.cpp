@@ -84,7 +84,9 @@ double volume(const Model& m, const Fields& w) {
 double retained_volume(const Model& m, const Fields& w, double rest_speed) {
   double sum = 0;
   for_cells(m, [&](std::size_t, std::size_t, std::size_t k) {
-    if (!m.retained[k]) return;
+    // A film below the dry depth has no velocity (so it would always be "at rest") and is not
+    // material held back by the dam: only wet cells count (issue #8).
+    if (!m.retained[k] || w.h()[k] <= m.p.dry_depth) return;
     const Velocity U = velocity({w.h()[k], w.hu()[k], w.hv()[k]}, m.p.dry_depth);
     if (std::hypot(U.u, U.v) < rest_speed) sum += w.h()[k];
   });

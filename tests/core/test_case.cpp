@@ -147,12 +147,27 @@ TEST(Case, FileErrorsNameTheFile) {
 }
 
 TEST(Case, RetainedRegion) {
+  // 40 deg, P1: the cap spans s = 0.2095-0.4095 m, so the region starts at its lower edge, not
+  // at 0.65 - 0.3 = 0.35 m: the heap at rest in the cap is not held back by the dam.
   const Case c = default_case();
+  EXPECT_DOUBLE_EQ(retained_region_start(c), 0.4095);
   EXPECT_TRUE(in_retained_region(c, 0.6, 0.0));
-  EXPECT_TRUE(in_retained_region(c, 0.36, 0.24));  // |y| <= 0.08 + 0.16
-  EXPECT_FALSE(in_retained_region(c, 0.34, 0.0));  // more than 0.3 m upstream
+  EXPECT_TRUE(in_retained_region(c, 0.41, 0.24));  // |y| <= 0.08 + 0.16
+  EXPECT_FALSE(in_retained_region(c, 0.40, 0.0));  // inside the cap's footprint
+  EXPECT_FALSE(in_retained_region(c, 0.36, 0.0));  // within 0.3 m of the dam, but in the cap
   EXPECT_FALSE(in_retained_region(c, 0.66, 0.0));  // behind the face
   EXPECT_FALSE(in_retained_region(c, 0.6, 0.25));  // beside the region
+  // 45 deg, P2 = 0.81 m: the cap ends at 0.412 m, so retained_length (0.3 m) bounds it.
+  const Case p2 = read_case_file(CHUTEFLOW_SOURCE_DIR "/cases/chiou45_P2_h80.toml");
+  EXPECT_NEAR(retained_region_start(p2), 0.51, 1e-12);
+  EXPECT_TRUE(in_retained_region(p2, 0.52, 0.0));
+  EXPECT_FALSE(in_retained_region(p2, 0.50, 0.0));
+  // Without a cap (particles from a file) only retained_length bounds it.
+  const Case f = read_case_text("[release]\nkind = \"particles\"\nparticles_file = \"p.csv\"\n[dam]\n", "f.toml");
+  EXPECT_NEAR(retained_region_start(f), 0.35, 1e-12);
+  EXPECT_TRUE(in_retained_region(f, 0.36, 0.0));
+  // No dam: nothing is retained.
+  EXPECT_FALSE(in_retained_region(read_case_text("[chute]\n", "n.toml"), 0.6, 0.0));
 }
 
 TEST(Case, ReleasedMassOfTheFilledCap) {

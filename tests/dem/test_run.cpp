@@ -180,6 +180,9 @@ TEST(Cli, DefaultCaseWritesEveryContractNameWithUnits) {
   const auto front = nc.get_double("front_s");
   ASSERT_EQ(front.size(), 16u);
   EXPECT_GT(front.back(), front.front() + 0.05);
+  // The heap at rest in the cap is not held back by the dam (core's retained region starts at
+  // the cap's lower edge): nothing counts as retained at t = 0, although every particle is at rest.
+  EXPECT_EQ(nc.get_double("mass_retained").front(), 0.0);
   const Result dump = run_shell("ncdump -h " + (d / "dem.nc").string());
   EXPECT_NE(dump.out.find("base_force_n:units = \"N\""), std::string::npos) << dump.out;
   EXPECT_TRUE(fs::exists(d / "settled.nc"));

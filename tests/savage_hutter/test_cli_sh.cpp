@@ -85,5 +85,8 @@ TEST(ShCli, DefaultCaseWritesTheContract) {
   const auto mass = f.get_double("mass");
   EXPECT_NEAR(mass[2], mass[0], 1e-12 * mass[0]);  // nothing leaves by 0.1 s
   EXPECT_NEAR(mass[0], 3.644, 0.001);
+  // The heap at rest in the cap is not held back by the dam (core's retained region starts at
+  // the cap's lower edge), so nothing is retained at t = 0 although the heap is at rest.
+  EXPECT_EQ(f.get_double("mass_retained").front(), 0.0);
   fs::remove_all(d);
 }

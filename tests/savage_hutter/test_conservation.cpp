@@ -124,3 +124,23 @@ TEST(Obstacle, WallCellsAreTheDamMaskAndTopographyIsTheDamShape) {
   EXPECT_NEAR(volume, 0.08 * 0.16 * 0.01, 1e-12);
   EXPECT_LE(bmax, 0.08);
 }
+
+// The retained region (core's in_retained_region: from the cap's lower edge to the dam face)
+// holds only wet material at rest: a film below sh.dry_depth (no velocity, so always "at rest")
+// and moving material do not count; the resting heap in the cap is outside the region.
+TEST(Retained, OnlyWetMaterialAtRestInTheRegionCounts) {
+  auto t = default_coarse({});
+  Solver S = make_solver(t.c, t.s);
+  const Model& m = S.model;
+  const double rest = t.c.output.rest_speed;
+  EXPECT_EQ(retained_volume(m, S.w, rest), 0.0);  // the cap at rest at t = 0 is not held back
+  std::vector<std::size_t> cells;
+  for (std::size_t k = 0; k < m.cells() && cells.size() < 3; ++k)
+    if (m.retained[k] && m.kind[k] == cell_fluid && S.w.h()[k] == 0.0) cells.push_back(k);
+  ASSERT_EQ(cells.size(), 3u);
+  S.w.h()[cells[0]] = 0.5 * m.p.dry_depth;  // a film: not counted
+  S.w.h()[cells[1]] = 0.01;                 // 10 mm at rest: counted
+  S.w.h()[cells[2]] = 0.01;                 // 10 mm at 1 m/s: not counted
+  S.w.hu()[cells[2]] = 0.01;
+  EXPECT_DOUBLE_EQ(retained_volume(m, S.w, rest), 0.01 * m.cell_area());
+}

@@ -1,0 +1,272 @@
+"""The validation campaign of scripts/validate-paper (issue #8): what is run, with which case
+keys, in which directory, and the calibration that freezes phi and delta.
+
+Every step is a `chuteflow sweep` or `chuteflow paired` run; both reuse finished outputs by the
+resolved case stored in them, so running the campaign again redoes only what is missing.
+"""
+import math
+import os
+import re
+import shutil
+import subprocess
+import time
+import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CASES = os.path.join(ROOT, "cases")
+TARGET_RETAINED = 17.5  # % of the released mass held back by the 80 mm dam at P1, 40 deg (paper §7)
+PAPER_DEM_ACCURACY = 1.5  # points: the paper's DEM came within ±1.5 % of the experiment
+ACCEPT = 3.0  # points: the issue's acceptance for our DEM
+
+# End times. Main cases: the paper's last snapshot, Fig. 8e at 8.2 s, shows the final deposit,
+# and the 17.5 % is the mass in it; Fig. 9 (45 deg) shows final deposits without a time, so the
+# same 8.2 s. The calibration uses the main case's time so that its chosen run *is* the main
+# case. Sensitivities: the avalanche comes to rest around 2-3 s (docs/tutorial.md) and the
+# paper's latest sensitivity snapshot is at 3.0 s (Fig. 7), so 4.0 s. docs/validation.md checks
+# for every run that the DEM is at rest at its end (kinetic energy and front).
+FULL = {"end_main": 8.2, "end_sens": 4.0, "common": []}
+# Smoke (CI): 200 particles, 0.3 s, short settling, a coarse SH grid, two points per sweep.
+SMOKE = {"end_main": 0.3, "end_sens": 0.3,
+         "common": ["release.particles=200", "dem.settle_max_time=0.2", "dem.grow_time=0.02",
+                    "sh.cells_s=64", "sh.cells_y=33", "compare.wet_depth=0.0002"]}
+
+
+def stations(dam_position, thickness=0.01):
+    """compare.stations: far upstream (0.2 m), the defaults (0.15 m, 0.01 m upstream, 0.05 m
+    behind the dam) and 0.2 m onto the run-out (1.28 m at both angles to within 3 mm)."""
+    p = dam_position
+    return "compare.stations=[{:.3f}, {:.3f}, {:.3f}, {:.3f}, 1.280]".format(p - 0.2, p - 0.15, p - 0.01,
+                                                                             p + thickness + 0.05)
+
+
+P1, P2 = 0.65, 0.81
+
+
+def plan(out, smoke):
+    """The steps in order. Each: name, kind (sweep/paired), source file, dir, overrides, and
+    `seed` (where finished DEM outputs may be taken from)."""
+    mode = SMOKE if smoke else FULL
+    c = mode["common"]
+    main = [f"output.end_time={mode['end_main']}"] + c
+    sens = [f"output.end_time={mode['end_sens']}"] + c
+    sw = lambda n: os.path.join(CASES, "sweeps", n)  # noqa: E731
+    topo = ["sh.obstacle=\"topography\""]
+    return [
+        dict(name="calibration", kind="sweep", src=sw("calibration_40P1.toml"), frozen=False,
+             set=main + [stations(P1)]),
+        dict(name="case1_40P1_h80", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"), frozen=True,
+             set=main + [stations(P1)], seed="calibration"),
+        dict(name="case1_40P1_h80_topography", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"),
+             frozen=True, set=main + [stations(P1)] + topo, seed="case1_40P1_h80"),
+        dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=main + [stations(P2)]),
+        dict(name="dams_45P2_topography", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True,
+             set=main + [stations(P2)] + topo, seed="dams_45P2"),
+        dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
+        dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
+             set=sens + [stations(P1)]),
+        dict(name="retarding_time", kind="sweep", src=sw("retarding_time.toml"), frozen=True,
+             set=sens + [stations(P1)]),
+    ]
+
+
+def toml_value(v):
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, list):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    return repr(v)
+
+
+def reduced_sweep(src, dest):
+    """A copy of a sweep file with its base made absolute and each list cut to its first and
+    last value (the last parameter) or its first (the others): two runs per sweep (smoke)."""
+    with open(src, "rb") as f:
+        sw = tomllib.load(f)
+    base = os.path.normpath(os.path.join(os.path.dirname(src), sw["base"]))
+    params = list(sw["sweep"]["parameters"].items())
+    lines = [f"# reduced from {src} by scripts/validate-paper --smoke", f"base = {toml_value(base)}", "",
+             "[sweep]", f"mode = {toml_value(sw['sweep'].get('mode', 'product'))}", "", "[sweep.parameters]"]
+    for i, (k, vals) in enumerate(params):
+        keep = [vals[0], vals[-1]] if i == len(params) - 1 and len(vals) > 1 else [vals[0]]
+        lines.append(f"{toml_value(k)} = {toml_value(keep)}")
+    if "set" in sw:
+        lines += ["", "[set]"] + [f"{toml_value(k)} = {toml_value(v)}" for k, v in sw["set"].items()]
+    os.makedirs(os.path.dirname(dest), exist_ok=True)
+    with open(dest, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return dest
+
+
+def sweep_runs(src):
+    """The base case and the overrides of each run of a sweep file (product or zip)."""
+    with open(src, "rb") as f:
+        sw = tomllib.load(f)
+    params = list(sw["sweep"]["parameters"].items())
+    fixed = [f"{k}={toml_value(v)}" for k, v in sw.get("set", {}).items()]
+    combos = [[]]
+    if sw["sweep"].get("mode", "product") == "zip":
+        combos = [[(k, v[i]) for k, v in params] for i in range(len(params[0][1]))]
+    else:
+        for k, vals in params:
+            combos = [c + [(k, v)] for c in combos for v in vals]
+    base = os.path.normpath(os.path.join(os.path.dirname(src), sw["base"]))
+    return base, [fixed + [f"{k}={toml_value(v)}" for k, v in combo] for combo in combos]
+
+
+def sweep_run_dirs(sweep_dir):
+    """(name, values) of the runs a finished sweep lists in sweep_runs.toml."""
+    path = os.path.join(sweep_dir, "sweep_runs.toml")
+    if not os.path.exists(path):
+        return []
+    with open(path, "rb") as f:
+        m = tomllib.load(f)
+    return [(r["name"], r.get("values", {}), r.get("status", "")) for r in m.get("run", [])]
+
+
+# --- calibration ---------------------------------------------------------------------------
+
+def frozen_overrides(frozen):
+    return [f"material.internal_friction_deg={frozen['internal_friction_deg']}",
+            f"material.basal_friction_deg={frozen['basal_friction_deg']}"]
+
+
+def choose_friction(points):
+    """points: [(phi, delta, retained %, run)]. The frozen pair, and how it was chosen:
+    1. the grid point nearest 17.5 % if within the paper's ±1.5 points;
+    2. else delta interpolated linearly between two grid points of one phi whose retained
+       masses bracket 17.5 % (the bracket with the nearest end points), rounded to 0.1 deg;
+    3. else the nearest grid point, and the document says the grid does not reach the target."""
+    pts = [p for p in points if p[2] is not None and math.isfinite(p[2])]
+    if not pts:
+        return None
+    best = min(pts, key=lambda p: abs(p[2] - TARGET_RETAINED))
+    if abs(best[2] - TARGET_RETAINED) <= PAPER_DEM_ACCURACY:
+        return dict(internal_friction_deg=best[0], basal_friction_deg=best[1], method="grid point",
+                    run=best[3], retained_percent=best[2])
+    brackets = []
+    for phi in sorted({p[0] for p in pts}):
+        row = sorted((p for p in pts if p[0] == phi), key=lambda p: p[1])
+        for a, b in zip(row, row[1:]):
+            if (a[2] - TARGET_RETAINED) * (b[2] - TARGET_RETAINED) < 0:
+                brackets.append((abs(a[2] - TARGET_RETAINED) + abs(b[2] - TARGET_RETAINED), phi, a, b))
+    if brackets:
+        _, phi, a, b = min(brackets)
+        d = a[1] + (TARGET_RETAINED - a[2]) * (b[1] - a[1]) / (b[2] - a[2])
+        return dict(internal_friction_deg=phi, basal_friction_deg=round(d, 1), method="interpolated in delta",
+                    run="", retained_percent=float("nan"),
+                    between=f"{a[3]} ({a[2]:.2f} %) and {b[3]} ({b[2]:.2f} %)")
+    return dict(internal_friction_deg=best[0], basal_friction_deg=best[1], method="nearest grid point (target "
+                "not bracketed)", run=best[3], retained_percent=best[2])
+
+
+def write_frozen(path, frozen, points):
+    lines = ["# Frozen by scripts/validate-paper from the calibration sweep; every later case of the",
+             "# campaign reads these two values. Delete this file to calibrate again.",
+             *(f"{k} = {toml_value(v if not (isinstance(v, float) and math.isnan(v)) else 'nan')}"
+               for k, v in frozen.items()),
+             f"target_retained_percent = {TARGET_RETAINED}", "", "[grid]"]
+    for phi, delta, r, run in points:
+        lines.append(f"{toml_value(run)} = [{phi}, {delta}, {r if r is not None and math.isfinite(r) else 'nan'}]")
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(tmp, path)
+
+
+def read_frozen(path):
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+# --- running -------------------------------------------------------------------------------
+
+def link_outputs(src_dir, dest_dir, names=("settled.nc", "dem.nc")):
+    """Hard-link (or copy) finished outputs into a run directory that lacks them; chuteflow
+    reuses them only if the case stored in them matches, so a wrong seed costs nothing."""
+    os.makedirs(dest_dir, exist_ok=True)
+    with open(os.path.join(dest_dir, "seeded_from.txt"), "w") as f:
+        f.write(os.path.abspath(src_dir) + "\n")  # the cost table takes reused parts' wall times from there
+    for n in names:
+        s, d = os.path.join(src_dir, n), os.path.join(dest_dir, n)
+        if os.path.exists(s) and not os.path.exists(d):
+            try:
+                os.link(s, d)
+            except OSError:
+                shutil.copy2(s, d)
+
+
+def run_command(argv, log_path, echo):
+    os.makedirs(os.path.dirname(log_path), exist_ok=True)
+    t0 = time.monotonic()
+    with open(log_path, "a") as log:
+        log.write("$ " + " ".join(argv) + "\n")
+        log.flush()
+        p = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
+        try:
+            rc = p.wait()
+        except KeyboardInterrupt:  # Ctrl-C reaches the child too: chuteflow keeps its finished files
+            p.wait()
+            rc = 130
+    echo(f"  exit {rc} after {time.monotonic() - t0:.0f} s (log: {log_path})")
+    return rc
+
+
+def check_info(exe, case, overrides):
+    """Particles and DEM steps of one case, from `chuteflow check`."""
+    argv = [exe, "check", case] + sum((["--set", o] for o in overrides), [])
+    out = subprocess.run(argv, capture_output=True, text=True).stdout
+    p = re.search(r"particles\s+(\d+)", out)
+    s = re.search(r"steps\s+(\d+) to t", out)
+    dt = re.search(r"time step\s+([0-9.e+-]+) s", out)
+    return (int(p.group(1)) if p else 0, int(s.group(1)) if s else 0, float(dt.group(1)) if dt else float("nan"))
+
+
+def dem_runs(step, frozen, sweep_file):
+    """(case file, overrides) of each DEM the step needs (the topography steps reuse theirs)."""
+    fz = frozen_overrides(frozen) if (step["frozen"] and frozen) else []
+    if step.get("seed") and "topography" in step["name"]:
+        return []
+    if step["kind"] == "paired":
+        return [(step["src"], step["set"] + fz)]
+    base, runs = sweep_runs(sweep_file)
+    return [(base, ov + step["set"] + fz) for ov in runs]
+
+
+def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
+    """Print the campaign's DEM particle-steps: flow to end_time plus settling (0.23 s simulated,
+    measured for the filled cap; docs/dem.md)."""
+    total = 0
+    for st in steps:
+        runs = dem_runs(st, frozen or {"internal_friction_deg": 35.0, "basal_friction_deg": 25.0},
+                        sweep_files.get(st["name"], st["src"]))
+        sub = 0
+        for case, ov in runs:
+            n, steps_n, dt = check_info(exe, case, ov)
+            settle = settle_time / dt if math.isfinite(dt) and dt > 0 else 0
+            sub += n * (steps_n + settle)
+        if st["name"] == "case1_40P1_h80":
+            sub_note = " (none if the calibration's chosen run is reused)"
+        else:
+            sub_note = ""
+        echo(f"  {st['name']:28s} {len(runs):2d} DEM runs, {sub:.3g} particle-steps{sub_note}")
+        total += sub
+    return total
+
+
+def add_campaign_time(out, seconds):
+    """Accumulate the wall time of every invocation in OUT/campaign_time.toml (a resumed
+    campaign adds its part), read by the document's first line."""
+    path = os.path.join(out, "campaign_time.toml")
+    prev = {}
+    if os.path.exists(path):
+        with open(path, "rb") as f:
+            prev = tomllib.load(f)
+    total = float(prev.get("wall_seconds", 0.0)) + seconds
+    n = int(prev.get("invocations", 0)) + 1
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    with open(path + ".tmp", "w") as f:
+        f.write(f"# Wall time of scripts/validate-paper in {out}, summed over its invocations.\n"
+                f"wall_seconds = {total}\ninvocations = {n}\nlast_seconds = {seconds}\nfinished = \"{stamp}\"\n")
+    os.replace(path + ".tmp", path)

@@ -1,0 +1,227 @@
+"""Sections 3-6 of docs/validation.md (sensitivities, breakdown, obstacle treatments, cost);
+see validate_doc.py for the conventions (every number from a run's files, thresholds stated)."""
+import math
+
+import numpy as np
+import validate_figures as vf
+import validate_measure as vm
+from validate_doc import PAPER_HOURS, PAPER_PARTICLES, PAPER_STEP, SECTIONS, THRESHOLDS, N, P, figure, table, word
+
+SENS = [("stiffness", "dem.normal_stiffness", "k_n (N/m)"), ("rolling_exponent", "dem.rolling_exponent", "n"),
+        ("retarding_time", "dem.retarding_time", "lambda (s)")]
+
+
+def sens_rows(runs, key):
+    out = []
+    for _, v, r in runs:
+        ke, tstop, _ = vm.safe(vm.dem_rest, r, default=(math.nan,) * 3)
+        out.append(dict(value=float(v.get(key, "nan")), run=r, retained=vm.retained_percent(r.dir),
+                        runout=vm.safe(vm.runout_p99, r), isolated=vm.safe(vm.isolated_fraction, r),
+                        tstop=tstop, ke=ke))
+    return sorted(out, key=lambda x: x["value"])
+
+
+def sens_table(rows, label):
+    head = [label, "retained DEM", "run-out p99 (m)", "grains with <= 1 contact", "last t with KE > 1 % peak (s)",
+            "KE end/peak"]
+    return table(head, [(f"{x['value']:g}", P(x["retained"]), N(x["runout"]), N(x["isolated"]), N(x["tstop"]),
+                         N(x["ke"])) for x in rows])
+
+
+def verdict_stiffness(rows):
+    ro = [x["runout"] for x in rows if math.isfinite(x["runout"])]
+    re = [x["retained"] for x in rows if math.isfinite(x["retained"])]
+    if len(ro) < 2:
+        return "Too few finished runs for a verdict."
+    spread = (max(ro) - min(ro)) / np.mean(ro)
+    rspread = max(re) - min(re) if re else math.nan
+    ok = spread <= THRESHOLDS["runout_change"] and rspread <= THRESHOLDS["retained_change"]
+    return (f"Paper: 500–10,000 N/m changes little. Here the run-out spreads by {100 * spread:.1f} % and the "
+            f"retained mass by {N(rspread)} points over k_n = {rows[0]['value']:g}–{rows[-1]['value']:g} N/m "
+            f"(thresholds {100 * THRESHOLDS['runout_change']:.0f} %, {THRESHOLDS['retained_change']} points): "
+            f"**{word(ok)}**." + ("" if ok else " Likely cause: a softer contact lets more overlap and a longer "
+                                              "contact time, which changes the dissipation in the dense dead zone."))
+
+
+def verdict_pair(rows, low, high, what):
+    lo = [x for x in rows if abs(x["value"] - low) < 1e-12]
+    hi = [x for x in rows if abs(x["value"] - high) < 1e-12]
+    if not lo or not hi:
+        return f"The runs {low} and {high} are not both there: no verdict."
+    a, b = lo[0], hi[0]
+    if what == "n":
+        earlier = b["tstop"] < a["tstop"]
+        sharper = b["isolated"] < a["isolated"]
+        return (f"Paper (Fig. 6): n = 4 stops earlier and with sharper borders than n = 0. Here the flow's kinetic "
+                f"energy last exceeds 1 % of its peak at {N(b['tstop'])} s (n = 4) against {N(a['tstop'])} s "
+                f"(n = 0): **{word(earlier)}**; grains with at most one contact (strays at the borders) "
+                f"{N(b['isolated'])} against {N(a['isolated'])}: **{word(sharper)}**."
+                + ("" if earlier and sharper else " Likely cause: with 4-6 mm spheres most grains have 2-6 "
+                   "contacts, where 1/(1 + c^n) differs little between n = 0 and 4 once lambda is short."))
+    disp = a["isolated"] < b["isolated"]  # a: lambda 0.001 (sharp), b: 0.05 (dispersive)
+    longer = b["runout"] > a["runout"]
+    return (f"Paper (Fig. 7): lambda = 0.05 s is dispersive with a longer run-out, 0.001 s sharp with a shorter "
+            f"one. Here grains with at most one contact: {N(b['isolated'])} (0.05 s) against {N(a['isolated'])} "
+            f"(0.001 s): **{word(disp)}**; run-out {N(b['runout'])} m against {N(a['runout'])} m: "
+            f"**{word(longer)}**." + ("" if disp and longer else " Likely cause: the run-out is set by the basal "
+                                      "friction of the frozen delta as much as by rolling."))
+
+
+def section3(c):
+    L = ["## " + SECTIONS[2], ""]
+    for name, key, label in SENS:
+        runs = c.sweep(name)
+        L += [f"### {label.split(' ')[0]}: sweep `{name}`", ""]
+        if not runs:
+            L += [f"No run of {name} finished.", ""]
+            continue
+        rows = sens_rows(runs, key)
+        L += [sens_table(rows, label), ""]
+        if name == "stiffness":
+            L.append(verdict_stiffness(rows))
+        elif name == "rolling_exponent":
+            L.append(verdict_pair(rows, 0.0, 4.0, "n"))
+        else:
+            L.append(verdict_pair(rows, 0.001, 0.05, "lambda"))
+        L.append("")
+        figure(L, vf.sensitivity, label.split(" ")[0], [(f"{x['value']:g}", x["run"]) for x in rows], "3_" + name,
+               caption=f"{name}: DEM front and kinetic energy")
+    return L
+
+
+def main_cases(c):
+    out = []
+    w = c.run("case1_40P1_h80")
+    if w is not None:
+        out.append(("40° P1 80 mm", "1", w, c.run("case1_40P1_h80_topography")))
+    for name, v, r in c.sweep("dams_45P2"):
+        h = f"{1e3 * float(v.get('dam.height', 'nan')):.0f}"
+        out.append((f"45° P2 {h} mm", "45_" + h, r, c.run("dams_45P2_topography", name)))
+    return out
+
+
+def three_times(r):
+    t = r.time("compare")
+    return sorted({float(t[vm.nearest(t, x)]) for x in (0.38, 0.84, float(t[-1]))})
+
+
+def section4(c):
+    L = ["## " + SECTIONS[3], "", "Breakdown bits (docs/compare.md): 1 shape factor |alpha - 1| > 0.1, "
+         "2 pressure ratio |Pi - 1| > 0.2, 4 depth discrepancy, 8 normal velocity |w|/|u| > 0.1. Fractions "
+         "are of the wetted cells, near the dam = within compare.near_dam_distance (0.1 m) of its footprint, "
+         "averaged over the records where defined.", ""]
+    rows, verdicts, figs = [], [], []
+    for label, tag, r, _ in main_cases(c):
+        near, far = vm.safe(vm.breakdown_near_far, r, default=(math.nan, math.nan))
+        a_far, a_dam = (vm.safe(lambda o=o: vm.profile_alpha(r, vm.station_index(r, o), 0.66)) for o in (-0.2, -0.01))
+        rows.append((label, N(near), N(far), N(near / far if far > 0 else math.nan), N(a_far), N(a_dam)))
+        ok = near > far + THRESHOLDS["near_far"]
+        verdicts.append(f"- {label}: breakdown fraction near the dam {N(near)} against {N(far)} far from it "
+                        "(the paper: the depth-integrated model has its limits at the obstacle; threshold near > "
+                        f"far + {THRESHOLDS['near_far']}): **{word(ok)}**"
+                        + ("" if ok else "; likely cause: far from the dam the dilute front and the margins break "
+                           "the assumptions as well, which the fraction counts alike") + ". "
+                        + profile_verdict(a_far, a_dam))
+        figure(figs, vf.breakdown, r, vm.safe(three_times, r, default=[0.0]), f"4_breakdown_{tag}",
+               caption=f"{label}: breakdown bits at three times")
+        figure(figs, vf.centreline, r, 0.66, f"4_centreline_{tag}", caption=f"{label}: alpha and Pi along y = 0")
+        figure(figs, vf.side_view, r, 0.66, f"4_side_{tag}",
+               caption=f"{label}: velocity over depth at the stations (Fig. 12); the first is 0.2 m upstream")
+    L += [table(["case", "breakdown near dam", "far", "ratio", "alpha 0.2 m upstream (t 0.66 s)",
+                 "alpha at the dam face"], rows), ""] + verdicts + [""]
+    return L + figs
+
+
+def profile_verdict(a_far, a_dam):
+    th = THRESHOLDS["alpha"]
+    if not (math.isfinite(a_far) and math.isfinite(a_dam)):
+        return "Velocity profile: a station column was empty or slow at 0.66 s, no verdict."
+    ok = abs(a_far - 1) <= th < abs(a_dam - 1)
+    cause = ""
+    if not ok and abs(a_far - 1) > th:
+        cause = "; likely cause: 0.2 m upstream the flow is still the thin sheared sheet leaving the cap"
+    elif not ok:
+        cause = "; likely cause: at 0.66 s the dead zone in front of the dam has not yet formed at the station"
+    return (f"Velocity over depth (paper Fig. 12: uniform away from the dam, not at it): alpha {N(a_far)} "
+            f"0.2 m upstream, {N(a_dam)} 0.01 m in front of the dam face (uniform: |alpha - 1| <= {th}): "
+            f"**{word(ok)}**{cause}.")
+
+
+def section5(c):
+    L = ["## " + SECTIONS[4], "", "The same DEM against the SH model with the dam as solid wall cells "
+         "(`sh.obstacle = \"wall\"`) and as a bump in the bed (`\"topography\"`). L1(h) = sum |h_DEM - h_SH| / "
+         "sum max(h_DEM, h_SH) over the wetted cells, averaged over the records; near = within 0.1 m of the "
+         "dam footprint.", ""]
+    rows, lines, figs = [], [], []
+    for label, tag, w, tp in main_cases(c):
+        if tp is None:
+            continue
+        nw, nt = vm.safe(vm.near_dam_l1, w), vm.safe(vm.near_dam_l1, tp)
+        fw, ft = vm.safe(vm.near_dam_l1, w, False), vm.safe(vm.near_dam_l1, tp, False)
+        od = vm.safe(lambda: vm.overflow_dem(w)[0])
+        ow, ot = vm.safe(lambda: vm.overflow_sh(w)[0]), vm.safe(lambda: vm.overflow_sh(tp)[0])
+        rows.append((label, N(nw), N(nt), N(fw), N(ft), P(vm.retained_percent(w.dir)),
+                     P(vm.retained_percent(w.dir, "sh")), P(vm.retained_percent(tp.dir, "sh")), P(od), P(ow), P(ot)))
+        closer = "topography" if nt < nw else "wall"
+        tie = abs(nw - nt) < THRESHOLDS["obstacle_l1"]
+        how = "more than" if ot > od + 0.05 else "less than" if ot < od - 0.05 else "about as much as"
+        lines.append(f"- {label}: near the dam " + (
+            f"the two treatments are equally close to the DEM (L1 {N(nw)} and {N(nt)}, difference below "
+            f"{THRESHOLDS['obstacle_l1']})" if tie else
+            f"the **{closer}** treatment is closer to the DEM (L1 {N(min(nw, nt))} against {N(max(nw, nt))}, "
+            f"by {N(abs(nw - nt))})") + f". The wall lets nothing over the dam ({P(ow)}) where the DEM sends "
+                     f"{P(od)} over; the topography sends {P(ot)} ({how} the DEM): "
+                     + ("the wall fails at overflow, " if od >= THRESHOLDS["overflow"] else "")
+                     + ("the bump fails where the dam is taller than the flow (b = O(eps) is violated)"
+                        if ot > od + THRESHOLDS["overflow"] else "the bump holds the flow back like the dam"
+                        if abs(ot - od) <= THRESHOLDS["overflow"] else "the bump holds back too much") + ".")
+        figure(figs, vf.obstacles, w, tp, 0.84, f"5_obstacles_{tag}", caption=f"{label}: h along y = 0")
+    if not rows:
+        return L + ["No pair of wall and topography runs finished."]
+    L += [table(["case", "L1 near, wall", "L1 near, topography", "L1 far, wall", "far, topography", "retained DEM",
+                 "SH wall", "SH topography", "over the top DEM", "SH wall", "SH topography"], rows), ""] + lines + [""]
+    return L + figs
+
+
+def cost_rows(c):
+    import os
+    rows = []
+    for root, dirs, files in os.walk(c.out):
+        if "run_times.toml" not in files or "dem.nc" not in files:
+            continue
+        r = vm.run(root)
+        ws = vm.wall_seconds(root)
+        n, steps = vm.safe(vm.particles, r, default=0), vm.safe(vm.dem_steps, r)
+        wd = ws.get("dem", math.nan)
+        reused = "dem" not in r.times_file  # dem.nc seeded from another run: its time is counted there
+        rows.append((os.path.relpath(root, c.out), n, N(vm.safe(vm.end_time, r)),
+                     N(wd, 4) + (" (reused)" if reused else ""), N(n * steps / wd),
+                     N(ws.get("sh", math.nan), 3), N(ws.get("compare", math.nan), 3), N(ws.get("report", math.nan), 3),
+                     math.nan if reused else wd, n * steps, wd))
+    return sorted(rows)
+
+
+def section6(c):
+    L = ["## " + SECTIONS[5], ""]
+    rows = cost_rows(c)
+    paper_rate = PAPER_PARTICLES * 8.2 / PAPER_STEP / (PAPER_HOURS * 3600)
+    L += [table(["run", "particles", "simulated (s)", "DEM wall (s)", "particle-steps/s", "SH wall (s)",
+                 "compare (s)", "report (s)"], [r[:8] for r in rows]), "",
+          "Wall times from each run's run_times.toml (the last time each part ran; a reused part keeps its "
+          "time). DEM wall time includes the settling of the heap. A reused dem.nc (a seeded directory) "
+          "lists the time of its first run.", ""]
+    main = [r for r in rows if r[0] == "case1_40P1_h80"]
+    if main:
+        _, n, _, _, _, _, _, _, _, ps, wd = main[0]
+        scaled = wd * PAPER_PARTICLES / max(n, 1) / 3600
+        L.append(f"The paper: about {PAPER_HOURS:.0f} h for {PAPER_PARTICLES:,} particles with the rotation "
+                 f"constraint on one 3 GHz core, i.e. {paper_rate:.3g} particle-steps/s if it simulated 8.2 s at "
+                 f"its {PAPER_STEP} s step. The main case here: {N(wd, 4)} s for {n:,} particles "
+                 f"({N(ps / wd)} particle-steps/s), {N(scaled)} h scaled to {PAPER_PARTICLES:,} particles: "
+                 f"**{'faster' if scaled < PAPER_HOURS else 'slower'} than the paper by "
+                 f"{N(max(scaled, 1e-9) / PAPER_HOURS if scaled > PAPER_HOURS else PAPER_HOURS / max(scaled, 1e-9))}"
+                 f" x** (the paper's machine: one core; here the cores the run had).")
+    total = sum(r[8] for r in rows if math.isfinite(r[8]))
+    L += ["", f"Sum of the DEM wall times over the campaign's runs (reused ones counted once): {total / 3600:.2f} h.",
+          ""]
+    return L

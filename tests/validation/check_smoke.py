@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""ctest validate_paper_smoke: run `scripts/validate-paper --smoke` with the built chuteflow into
+a temporary directory and check what it wrote:
+- exit 0; OUT/doc/validation.md with the run time at the top and every section heading of
+  issue #8 (1-6) plus the summary of disagreements;
+- every figure the document references exists and is a PNG; no figure or section failed;
+- the calibration froze phi and delta in calibration/frozen.toml and every later run's DEM
+  used exactly those values (no per-case tuning);
+- docs/validation.md of the source tree was not touched (the smoke writes to its own folder).
+
+    /usr/bin/python3 tests/validation/check_smoke.py SOURCE_DIR CHUTEFLOW_EXE
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import tomllib
+
+from netCDF4 import Dataset
+
+HEADINGS = ["## 1. 40° P1, 80 mm dam", "## 2. 45° P2, dams of 20, 40 and 80 mm", "## 3. Sensitivities",
+            "## 4. Where the depth-integrated model breaks down", "## 5. The two Savage–Hutter obstacle treatments",
+            "## 6. Cost", "## Where this code disagrees with the paper"]
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def check_doc(doc_dir):
+    path = os.path.join(doc_dir, "validation.md")
+    if not os.path.exists(path):
+        fail(f"{path} was not written")
+    text = open(path, encoding="utf-8").read()
+    first = text.splitlines()[:4]
+    if not any("Campaign run time:" in line for line in first):
+        fail("the run time is not stated at the top")
+    pos = [text.find(h) for h in HEADINGS]
+    for h, p in zip(HEADINGS, pos):
+        if p < 0:
+            fail(f"heading missing: {h}")
+    if pos != sorted(pos):
+        fail("section headings out of order")
+    for bad in ("(figure not drawn", "(this section stopped", "Traceback"):
+        if bad in text:
+            line = next(x for x in text.splitlines() if bad in x)
+            fail(f"the smoke document has a failure: {line}")
+    figs = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    if len(figs) < 20:
+        fail(f"only {len(figs)} figures referenced")
+    for f in figs:
+        p = os.path.join(doc_dir, f)
+        if not os.path.isfile(p):
+            fail(f"referenced figure missing: {f}")
+        with open(p, "rb") as fh:
+            if fh.read(8) != b"\x89PNG\r\n\x1a\n":
+                fail(f"not a PNG: {f}")
+    return len(figs)
+
+
+def check_frozen(out):
+    with open(os.path.join(out, "calibration", "frozen.toml"), "rb") as f:
+        fz = tomllib.load(f)
+    checked = 0
+    for root, _, files in os.walk(out):
+        if "dem.nc" not in files or os.path.basename(os.path.dirname(root)) == "calibration":
+            continue
+        with Dataset(os.path.join(root, "dem.nc")) as d:
+            mat = tomllib.loads(d.getncattr("case"))["material"]
+        for k in ("internal_friction_deg", "basal_friction_deg"):
+            if abs(mat[k] - fz[k]) > 1e-12:
+                fail(f"{root}: material.{k} = {mat[k]}, frozen {fz[k]}")
+        checked += 1
+    if checked < 8:
+        fail(f"only {checked} runs after the calibration")
+    return checked
+
+
+def main(src, exe):
+    target = os.path.join(src, "docs", "validation.md")
+    before = os.stat(target).st_mtime_ns if os.path.exists(target) else None
+    out = tempfile.mkdtemp(prefix="chuteflow_validate_")
+    try:
+        p = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts", "validate-paper"), "--smoke",
+                            "--out", out, "--exe", exe], capture_output=True, text=True)
+        print(p.stdout[-4000:], p.stderr[-4000:])
+        if p.returncode != 0:
+            fail(f"validate-paper --smoke exited {p.returncode}")
+        n = check_doc(os.path.join(out, "doc"))
+        runs = check_frozen(out)
+        after = os.stat(target).st_mtime_ns if os.path.exists(target) else None
+        if after != before:
+            fail("the smoke run wrote docs/validation.md of the source tree")
+        print(f"OK: {n} figures, {runs} runs with the frozen phi and delta")
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
