@@ -1,3 +1,3 @@
-add_library(chuteflow_dem STATIC settings.cpp restitution.cpp contact.cpp system.cpp neighbours.cpp step.cpp
-                                 state_io.cpp release.cpp output.cpp run.cpp)
+add_library(chuteflow_dem STATIC settings.cpp restitution.cpp system.cpp neighbours.cpp step.cpp
+                                 state_io.cpp release.cpp output.cpp run.cpp spatial_sort.cpp)
 target_link_libraries(chuteflow_dem PUBLIC chuteflow_core)

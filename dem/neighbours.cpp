@@ -2,15 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <bit>
 #include <cstdint>
+#include <omp.h>
 
 namespace cf::dem {
 
 namespace {
-
-struct CellKey {
-  long long ix, iy, iz;
-};
 
 long long pack(long long ix, long long iy, long long iz) {
   // 21 bits per axis with an offset: cells of >= 1 mm over +-1000 m.
@@ -18,12 +16,14 @@ long long pack(long long ix, long long iy, long long iz) {
   return ((ix + off) << 42) | ((iy + off) << 21) | (iz + off);
 }
 
+// Fibonacci hashing: the top bits of key x 2^64 / golden ratio (every bit of the key enters
+// them; the low bits of the product would ignore the key's high bits, the x cell index).
 std::size_t bucket_of(long long key, std::size_t mask) {
-  std::uint64_t h = static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL;
-  return static_cast<std::size_t>(h >> 20) & mask;
+  const std::uint64_t h = static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL;
+  return static_cast<std::size_t>(h >> (64 - std::popcount(mask))) & mask;
 }
 
-// Visit the candidates j of particle i in the 27 cells around it.
+// Visit the candidates j > i of particle i in the 27 cells around it.
 template <class F>
 void for_each_candidate(const Particles& p, const NeighbourList& nl, std::size_t mask, double inv_cell, std::size_t i,
                         F&& f) {
@@ -38,25 +38,14 @@ void for_each_candidate(const Particles& p, const NeighbourList& nl, std::size_t
         const std::size_t b = bucket_of(key, mask);
         for (int k = nl.bucket_start[b]; k < nl.bucket_start[b + 1]; ++k) {
           const int j = nl.bucket_particles[k];
-          if (nl.cell[j] == key && static_cast<std::size_t>(j) != i) f(j);
+          if (static_cast<std::size_t>(j) > i && nl.cell[j] == key) f(j);
         }
       }
 }
 
-}  // namespace
-
-void build_neighbours(const Particles& p, NeighbourList& nl) {
-  const std::size_t n = p.size();
-  double r_max = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (p.active[i]) r_max = std::max(r_max, p.radius[i]);
-  const double cell_size = std::max(2.0 * r_max + nl.skin, 1e-3);
-  const double inv_cell = 1.0 / cell_size;
-  std::size_t buckets = 1;
-  while (buckets < 2 * n) buckets *= 2;
-  const std::size_t mask = buckets - 1;
-
-  // Counting sort of the active particles by bucket.
+// Counting sort of the active particles into the buckets of their cells.
+void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t buckets) {
+  const std::size_t n = p.size(), mask = buckets - 1;
   nl.cell.assign(n, -1);
   nl.bucket_start.assign(buckets + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -69,42 +58,172 @@ void build_neighbours(const Particles& p, NeighbourList& nl) {
   }
   for (std::size_t b = 0; b < buckets; ++b) nl.bucket_start[b + 1] += nl.bucket_start[b];
   nl.bucket_particles.resize(static_cast<std::size_t>(nl.bucket_start[buckets]));
-  {
-    std::vector<int> fill(nl.bucket_start.begin(), nl.bucket_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      if (p.active[i]) nl.bucket_particles[fill[bucket_of(nl.cell[i], mask)]++] = static_cast<int>(i);
-  }
+  nl.count.assign(nl.bucket_start.begin(), nl.bucket_start.end() - 1);  // fill pointers
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.active[i]) nl.bucket_particles[nl.count[bucket_of(nl.cell[i], mask)]++] = static_cast<int>(i);
+}
 
-  // Two passes: count, then fill; each particle's list sorted by id.
+// The rows in one pass: each thread lists the rows of a contiguous block of particles into its
+// own buffer, sorted by j; the buffers are then joined in block order.
+void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t mask) {
+  const std::size_t n = p.size();
   nl.count.assign(n, 0);
-  auto in_range = [&](std::size_t i, int j) {
-    const V3 d = p.position[i] - p.position[j];
-    const double reach = p.radius[i] + p.radius[j] + nl.skin;
-    return dot(d, d) < reach * reach;
-  };
-#pragma omp parallel for schedule(dynamic, 256) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    int c = 0;
-    for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) { c += in_range(i, j); });
-    nl.count[i] = c;
-  }
   nl.start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) nl.start[i + 1] = nl.start[i] + nl.count[i];
-  nl.index.resize(static_cast<std::size_t>(nl.start[n]));
-#pragma omp parallel for schedule(dynamic, 256) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    int k = nl.start[i];
-    for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) {
-      if (in_range(i, j)) nl.index[static_cast<std::size_t>(k++)] = j;
-    });
-    std::sort(nl.index.begin() + nl.start[i], nl.index.begin() + nl.start[i + 1],
-              [&](int a, int b) { return p.id[a] < p.id[b]; });
+  const int threads = n > 1024 ? omp_get_max_threads() : 1;
+  std::vector<std::vector<int>> part(static_cast<std::size_t>(threads));
+  std::vector<std::size_t> first(static_cast<std::size_t>(threads) + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    std::vector<int>& rows = part[t];
+    rows.reserve(8 * (hi - lo));
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (!p.active[i]) continue;
+      const std::size_t row = rows.size();
+      const V3 xi = p.position[i];
+      const double ri = p.radius[i] + nl.skin;
+      for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) {
+        const V3 d = xi - p.position[j];
+        const double reach = ri + p.radius[j];
+        if (dot(d, d) < reach * reach) rows.push_back(j);
+      });
+      std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row), rows.end());
+      nl.count[i] = static_cast<int>(rows.size() - row);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t q = 0; q < nt; ++q) first[q + 1] = first[q] + part[q].size();
+      for (std::size_t i = 0; i < n; ++i) nl.start[i + 1] = nl.start[i] + nl.count[i];
+      nl.index.resize(first[nt]);
+    }
+    std::copy(rows.begin(), rows.end(), nl.index.begin() + static_cast<std::ptrdiff_t>(first[t]));
   }
+}
+
+// Entries k = (i, j) listed under j, in increasing k (so increasing i).
+void build_reverse(NeighbourList& nl, std::size_t n) {
+  nl.reverse_start.assign(n + 1, 0);
+  for (const int j : nl.index) ++nl.reverse_start[static_cast<std::size_t>(j) + 1];
+  for (std::size_t j = 0; j < n; ++j) nl.reverse_start[j + 1] += nl.reverse_start[j];
+  nl.reverse_index.resize(nl.index.size());
+  nl.reverse_partner.resize(nl.index.size());
+  nl.count.assign(nl.reverse_start.begin(), nl.reverse_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const auto q = static_cast<std::size_t>(nl.count[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])]++);
+      nl.reverse_index[q] = k;
+      nl.reverse_partner[q] = static_cast<int>(i);
+    }
+}
+
+// The history of the pairs that are still listed; the others have separated by more than skin.
+void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& h) {
+  const std::size_t n = p.size(), m = nl.index.size();
+  nl.touching.assign(m, 0);
+  nl.spring.assign(m, V3{});
+  nl.pair_force.resize(m);
+  if (h.size() == 0) return;
+#pragma omp parallel for schedule(static) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      V3 xi;
+      if (find_spring(h, p.id[i], p.id[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])], xi)) {
+        nl.touching[static_cast<std::size_t>(k)] = 1;
+        nl.spring[static_cast<std::size_t>(k)] = xi;
+      }
+    }
+}
+
+}  // namespace
+
+ContactHistory contact_history(const Particles& p, const NeighbourList& nl) {
+  ContactHistory h;
+  if (nl.touching.size() != nl.index.size() || nl.start.size() != p.size() + 1) return h;
+  int max_id = -1;
+  for (const int id : p.id) max_id = std::max(max_id, id);
+  h.start.assign(static_cast<std::size_t>(max_id) + 2, 0);
+  const std::size_t n = p.size();
+  auto each = [&](auto&& f) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = nl.start[i]; k < nl.start[i + 1]; ++k)
+        if (nl.touching[static_cast<std::size_t>(k)])
+          f(p.id[i], p.id[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])],
+            nl.spring[static_cast<std::size_t>(k)]);
+  };
+  each([&](int a, int b, V3) { ++h.start[static_cast<std::size_t>(std::min(a, b)) + 1]; });
+  for (std::size_t k = 0; k + 1 < h.start.size(); ++k) h.start[k + 1] += h.start[k];
+  h.partner.resize(static_cast<std::size_t>(h.start.back()));
+  h.spring.resize(h.partner.size());
+  std::vector<int> fill(h.start.begin(), h.start.end() - 1);
+  each([&](int a, int b, V3 xi) {
+    const std::size_t q = static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++);
+    h.partner[q] = std::max(a, b);
+    h.spring[q] = a < b ? xi : -xi;
+  });
+  return h;
+}
+
+const V3* find_spring(const ContactHistory& h, int a, int b, V3& out) {
+  const int lo = std::min(a, b), hi = std::max(a, b);
+  if (lo < 0 || static_cast<std::size_t>(lo) + 1 >= h.start.size()) return nullptr;
+  for (int q = h.start[static_cast<std::size_t>(lo)]; q < h.start[static_cast<std::size_t>(lo) + 1]; ++q)
+    if (h.partner[static_cast<std::size_t>(q)] == hi) {
+      out = a == lo ? h.spring[static_cast<std::size_t>(q)] : -h.spring[static_cast<std::size_t>(q)];
+      return &out;
+    }
+  return nullptr;
+}
+
+void build_neighbours(const Particles& p, NeighbourList& nl) {
+  const std::size_t n = p.size();
+  ContactHistory history = nl.has_pending ? std::move(nl.pending) : contact_history(p, nl);
+  nl.pending = ContactHistory{};
+  nl.has_pending = false;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.active[i]) r_max = std::max(r_max, p.radius[i]);
+  const double inv_cell = 1.0 / std::max(2.0 * r_max + nl.skin, 1e-3);
+  std::size_t buckets = 1;
+  while (buckets < 2 * n) buckets *= 2;
+  hash_cells(p, nl, inv_cell, buckets);
+  build_rows(p, nl, inv_cell, buckets - 1);
+  build_reverse(nl, n);
+  apply_history(p, nl, history);
+  nl.near_walls.clear();
   nl.reference = p.position;
   nl.reference_radius = p.radius;
   ++nl.builds;
+}
+
+void build_neighbours(System& s) {
+  build_neighbours(s.p, s.nl);
+  const Particles& p = s.p;
+  const Walls& w = s.walls;
+  const Chute& ch = *w.chute;
+  const std::size_t n = p.size();
+  const double skin = s.nl.skin;
+  s.nl.near_walls.assign(n, 0);
+#pragma omp parallel for schedule(static) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    const Vec3 x = to_vec3(p.position[i]);
+    const double reach = p.radius[i] + skin;
+    unsigned char bits = 0;
+    if (w.surface && std::abs(x[1]) <= 0.5 * ch.width() + skin) {
+      const ChutePoint c = ch.to_chute(x);
+      if (std::abs(c.n) < reach && c.s <= ch.length() + skin) bits |= wall_bit(wall_surface);
+    }
+    if (w.side_walls && ch.side_wall_distance(x).distance < reach)
+      bits |= wall_bit(wall_side_plus) | wall_bit(wall_side_minus);
+    if (w.dam && ch.dam_distance(x).distance < reach) bits |= wall_bit(wall_dam);
+    if (w.cap && ch.cap_distance(x, w.cap_lift).distance < reach) bits |= wall_bit(wall_cap);
+    s.nl.near_walls[i] = bits;
+  }
+  s.nl.reference_cap_lift = w.cap_lift;
+  s.nl.reference_walls = enabled_walls(w);
 }
 
 bool neighbours_stale(const Particles& p, const NeighbourList& nl) {
@@ -119,6 +238,12 @@ bool neighbours_stale(const Particles& p, const NeighbourList& nl) {
     if (moved > limit) stale = true;
   }
   return stale;
+}
+
+bool neighbours_stale(const Particles& p, const NeighbourList& nl, const Walls& w) {
+  if (!nl.near_walls.empty() && nl.reference_walls != enabled_walls(w)) return true;
+  if (w.cap && !nl.near_walls.empty() && std::abs(w.cap_lift - nl.reference_cap_lift) > 0.5 * nl.skin) return true;
+  return neighbours_stale(p, nl);
 }
 
 }  // namespace cf::dem

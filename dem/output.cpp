@@ -106,10 +106,12 @@ DemOutput open_output(const std::filesystem::path& path, const Case& c, const Sy
   w.att("release", note);
   w.end_define();
   std::vector<double> d(n), mass(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    out.ibuffer[i] = s.p.id[i];
-    d[i] = 2.0 * s.p.radius[i];
-    mass[i] = s.p.mass[i];
+  const std::vector<std::size_t> order = id_order(s.p);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
+    out.ibuffer[k] = s.p.id[i];
+    d[k] = 2.0 * s.p.radius[i];
+    mass[k] = s.p.mass[i];
   }
   w.put(w.id("particle_id"), out.ibuffer.data());
   w.put(w.id("diameter"), d.data());
@@ -124,8 +126,10 @@ void write_record(DemOutput& out, std::size_t rec, const System& s, const Case& 
   const std::size_t n = p.size();
   const std::vector<std::size_t> start{rec, 0}, count{1, n};
   const std::vector<std::size_t> t0{rec}, t1{1};
+  // Particles in the order of their ids (the arrays are spatially sorted now and then).
+  const std::vector<std::size_t> order = id_order(p);
   auto put_field = [&](const char* name, auto&& value) {
-    for (std::size_t i = 0; i < n; ++i) out.buffer[i] = static_cast<float>(value(i));
+    for (std::size_t k = 0; k < n; ++k) out.buffer[k] = static_cast<float>(value(order[k]));
     w.put(w.id(name), start, count, out.buffer.data());
   };
   put_field("x", [&](std::size_t i) { return p.position[i].x; });
@@ -138,17 +142,19 @@ void write_record(DemOutput& out, std::size_t rec, const System& s, const Case& 
   put_field("omega_y", [&](std::size_t i) { return p.omega[i].y; });
   put_field("omega_z", [&](std::size_t i) { return p.omega[i].z; });
   std::vector<ChutePoint> q(n);
+#pragma omp parallel for schedule(static) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) q[i] = ch.to_chute(to_vec3(p.position[i]));
   put_field("s", [&](std::size_t i) { return q[i].s; });
   put_field("n", [&](std::size_t i) { return q[i].n; });
   std::vector<Vec3> fb(n);
+#pragma omp parallel for schedule(static) if (n > 4096)
   for (std::size_t i = 0; i < n; ++i) fb[i] = ch.vector_to_chute(q[i].s, to_vec3(p.base_force[i]));
   put_field("base_force_s", [&](std::size_t i) { return fb[i][0]; });
   put_field("base_force_y", [&](std::size_t i) { return fb[i][1]; });
   put_field("base_force_n", [&](std::size_t i) { return fb[i][2]; });
-  for (std::size_t i = 0; i < n; ++i) out.ibuffer[i] = p.contacts[i];
+  for (std::size_t k = 0; k < n; ++k) out.ibuffer[k] = p.contacts[order[k]];
   w.put(w.id("contacts"), start, count, out.ibuffer.data());
-  for (std::size_t i = 0; i < n; ++i) out.bbuffer[i] = p.active[i];
+  for (std::size_t k = 0; k < n; ++k) out.bbuffer[k] = p.active[order[k]];
   w.put(w.id("active"), start, count, out.bbuffer.data());
   const Scalars sc = scalars(s, c);
   const double t = s.time;

@@ -250,11 +250,11 @@ SettleReport settle_cap(const Case& c, const Settings& st, const Chute& chute, S
   r.threshold = st.settle_energy * mean_mass * 9.81 * mean_d * static_cast<double>(count);
   auto set_radius = [&](double f) {
     for (std::size_t i = 0; i < s.p.size(); ++i) {
-      s.p.radius[i] = f * final_radius[i];
+      s.p.radius[i] = f * final_radius[static_cast<std::size_t>(s.p.id[i])];  // the arrays are sorted now and then
     }
   };
   set_radius(factor);
-  build_neighbours(s.p, s.nl);
+  build_neighbours(s);
   compute_forces(s);
   Progress progress(log, "settle", 0.0, st.settle_max_time, "particle-steps/s");
   const long max_steps = std::lround(st.settle_max_time / dt);

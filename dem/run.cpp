@@ -40,13 +40,18 @@ std::string release(const Case& c, const Settings& st, const Chute& chute, Syste
     System cached;
     cached.model = s.model;
     cached.nl.skin = s.nl.skin;
-    const StateInfo info = read_state(cache, cached);
-    if (info.key == key) {
-      o.log.info("dem: reusing the settled cap {} ({})", cache.string(), info.note);
-      s.p = std::move(cached.p);
-      return info.note;
+    try {
+      const StateInfo info = read_state(cache, cached);
+      if (info.key == key) {
+        o.log.info("dem: reusing the settled cap {} ({})", cache.string(), info.note);
+        s.p = std::move(cached.p);
+        s.nl = std::move(cached.nl);  // the contact history, carried into the first build
+        return info.note;
+      }
+      o.log.info("dem: {} is of another release, material or contact model; settling anew", cache.string());
+    } catch (const InputError& e) {
+      o.log.info("dem: {} cannot be reused ({}); settling anew", cache.string(), e.what());
     }
-    o.log.info("dem: {} is of another release, material or contact model; settling anew", cache.string());
   }
   const auto t0 = Clock::now();
   const SettleReport r = settle_cap(c, st, chute, s, o.log);
@@ -89,7 +94,7 @@ StateInfo fresh_start(const Case& c, const Settings& st, const Chute& chute, Sys
   s.walls = make_walls(chute, c);
   s.time = 0.0;
   s.step = 0;
-  build_neighbours(s.p, s.nl);
+  build_neighbours(s);
   compute_forces(s);
   return info;
 }
@@ -101,7 +106,7 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
   const Chute chute = c.chute_geometry();
   System s;
   s.model = make_model(c, st);
-  s.nl.skin = st.neighbour_skin;
+  s.nl.skin = getenv("CF_SKIN") ? atof(getenv("CF_SKIN")) : st.neighbour_skin;
   const auto dem_path = o.out_dir / "dem.nc", ckpt_path = o.out_dir / "checkpoint.nc";
   StateInfo info = o.resume ? resume(c, chute, s, o) : fresh_start(c, st, chute, s, o);
   if (!s.walls.cap || s.walls.cap_lift > 1.0) s.walls.cap = false;

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
+#include "dem/neighbours.hpp"
 
 namespace cf::dem {
 
@@ -59,7 +60,10 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   nc::Writer w(path);
   w.dim("particle", n);
   w.dim("xyz", 3);
-  w.dim("slot", static_cast<std::size_t>(max_contacts));
+  w.dim("wall_slot", static_cast<std::size_t>(max_wall_contacts));
+  const ContactHistory h = s.nl.has_pending ? s.nl.pending : contact_history(p, s.nl);
+  w.dim("contact", std::max<std::size_t>(1, h.size()));  // a dimension of length 0 would be unlimited
+  w.dim("pair", 2);
   auto vec = [&](const char* name, const char* units, const char* ln) {
     w.var(nc::VarSpec{name, NC_DOUBLE, {"particle", "xyz"}, units, ln});
   };
@@ -79,9 +83,11 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   scal("particle_id", NC_INT, "1", "particle id");
   scal("active", NC_INT, "1", "1 while on the chute");
   scal("contacts", NC_INT, "1", "coordination number");
-  scal("slots_used", NC_INT, "1", "contact history slots in use");
-  w.var(nc::VarSpec{"partner", NC_INT, {"particle", "slot"}, "1", "contact partner id (walls negative)"});
-  w.var(nc::VarSpec{"spring", NC_DOUBLE, {"particle", "slot", "xyz"}, "m", "tangential spring"});
+  scal("wall_slots_used", NC_INT, "1", "wall contact history slots in use");
+  w.var(nc::VarSpec{"wall_partner", NC_INT, {"particle", "wall_slot"}, "1", "wall id of the contact"});
+  w.var(nc::VarSpec{"wall_spring", NC_DOUBLE, {"particle", "wall_slot", "xyz"}, "m", "tangential spring"});
+  w.var(nc::VarSpec{"contact_ids", NC_INT, {"contact", "pair"}, "1", "particle ids lo < hi of a contact"});
+  w.var(nc::VarSpec{"contact_spring", NC_DOUBLE, {"contact", "xyz"}, "m", "tangential spring as seen from lo"});
   w.standard_attributes(c, title);
   w.att("time", s.time);
   w.att("step", static_cast<long long>(s.step));
@@ -93,6 +99,7 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   w.att("wall_time", info.wall_time);
   w.att("state_key", info.key);
   w.att("note", info.note);
+  w.att("contacts", static_cast<long long>(h.size()));
   w.end_define();
   put_vectors(w, "position", p.position, "m");
   put_vectors(w, "velocity", p.velocity, "m s-1");
@@ -108,15 +115,26 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   const std::vector<int> active(p.active.begin(), p.active.end());
   w.put(w.id("active"), active.data());
   w.put(w.id("contacts"), p.contacts.data());
-  w.put(w.id("slots_used"), p.used.data());
-  w.put(w.id("partner"), p.partner.data());
-  w.put(w.id("spring"), flat(p.spring));
+  w.put(w.id("wall_slots_used"), p.wall_used.data());
+  w.put(w.id("wall_partner"), p.wall_partner.data());
+  w.put(w.id("wall_spring"), flat(p.wall_spring));
+  std::vector<int> ids(2 * std::max<std::size_t>(1, h.size()), -1);
+  std::vector<V3> springs(std::max<std::size_t>(1, h.size()));
+  for (std::size_t lo = 0; lo + 1 < h.start.size(); ++lo)
+    for (int q = h.start[lo]; q < h.start[lo + 1]; ++q) {
+      ids[2 * static_cast<std::size_t>(q)] = static_cast<int>(lo);
+      ids[2 * static_cast<std::size_t>(q) + 1] = h.partner[static_cast<std::size_t>(q)];
+      springs[static_cast<std::size_t>(q)] = h.spring[static_cast<std::size_t>(q)];
+    }
+  w.put(w.id("contact_ids"), ids.data());
+  w.put(w.id("contact_spring"), flat(springs));
   w.commit();
 }
 
 StateInfo read_state(const std::filesystem::path& path, System& s) {
   const nc::Reader r(path);
-  for (const char* v : {"position", "velocity", "omega", "force", "torque", "radius", "mass", "partner", "spring"})
+  for (const char* v : {"position", "velocity", "omega", "force", "torque", "radius", "mass", "wall_partner",
+                        "wall_spring", "contact_ids", "contact_spring"})
     if (!r.has_var(v))
       throw InputError(fmt::format("{}: not a chuteflow DEM state (no variable {})", path.string(), v));
   const std::size_t n = r.dim("particle");
@@ -137,9 +155,12 @@ StateInfo read_state(const std::filesystem::path& path, System& s) {
   p.id = get_as<int>(r, "particle_id", n);
   p.active = get_as<signed char>(r, "active", n);
   p.contacts = get_as<int>(r, "contacts", n);
-  p.used = get_as<int>(r, "slots_used", n);
-  p.partner = get_as<int>(r, "partner", n * max_contacts);
-  p.spring = get_vectors(r, "spring", n * max_contacts);
+  p.wall_used = get_as<int>(r, "wall_slots_used", n);
+  p.wall_partner = get_as<int>(r, "wall_partner", n * max_wall_contacts);
+  p.wall_spring = get_vectors(r, "wall_spring", n * max_wall_contacts);
+  const auto contacts = static_cast<std::size_t>(r.att_double("contacts"));
+  const std::vector<int> ids = get_as<int>(r, "contact_ids", 2 * std::max<std::size_t>(1, contacts));
+  const std::vector<V3> springs = get_vectors(r, "contact_spring", std::max<std::size_t>(1, contacts));
   s.time = r.att_double("time");
   s.step = static_cast<long>(r.att_double("step"));
   s.removed_mass = r.att_double("removed_mass");
@@ -148,6 +169,24 @@ StateInfo read_state(const std::filesystem::path& path, System& s) {
   const double skin = s.nl.skin;
   s.nl = NeighbourList{};
   s.nl.skin = skin;
+  ContactHistory& h = s.nl.pending;  // stored CSR order: by lo
+  int max_id = -1;
+  for (const int id : p.id) max_id = std::max(max_id, id);
+  h.start.assign(static_cast<std::size_t>(max_id) + 2, 0);
+  for (std::size_t q = 0; q < contacts; ++q) {
+    const int lo = ids[2 * q];
+    if (lo < 0 || lo > max_id || ids[2 * q + 1] <= lo || (q > 0 && lo < ids[2 * q - 2]))
+      throw InputError(fmt::format("{}: contact_ids[{}] = ({}, {}) is not a pair of particle ids lo < hi in increasing lo",
+                                   path.string(), q, lo, ids[2 * q + 1]));
+    ++h.start[static_cast<std::size_t>(lo) + 1];
+  }
+  for (std::size_t k = 0; k + 1 < h.start.size(); ++k) h.start[k + 1] += h.start[k];
+  h.partner.assign(ids.begin(), ids.begin());
+  for (std::size_t q = 0; q < contacts; ++q) {
+    h.partner.push_back(ids[2 * q + 1]);
+    h.spring.push_back(springs[q]);
+  }
+  s.nl.has_pending = true;
   StateInfo info;
   info.key = r.att_text("state_key");
   info.record = static_cast<long>(r.att_double("record"));

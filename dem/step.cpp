@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/spatial_sort.hpp"
 
 namespace cf::dem {
 
@@ -20,24 +21,25 @@ struct WallTouch {
   V3 velocity;
 };
 
-// Visit the walls that particle i touches (distance < radius), in a fixed order.
+// Visit the walls (of the bits `check`) that particle i touches (distance < radius), in a
+// fixed order.
 template <class F>
-void for_each_wall(const Walls& w, V3 x, double r, F&& f) {
+void for_each_wall(const Walls& w, unsigned char check, V3 x, double r, F&& f) {
   const Chute& ch = *w.chute;
   const Vec3 xl = to_vec3(x);
-  if (w.surface && std::abs(x.y) <= 0.5 * ch.width()) {
+  if ((check & wall_bit(wall_surface)) && std::abs(x.y) <= 0.5 * ch.width()) {
     const ChutePoint c = ch.to_chute(xl);
     if (c.n < r && c.n > -r && c.s <= ch.length()) f(WallTouch{wall_surface, c.n, to_v3(ch.normal(c.s)), V3{}});
   }
-  if (w.side_walls) {
+  if (check & (wall_bit(wall_side_plus) | wall_bit(wall_side_minus))) {
     const WallDistance d = ch.side_wall_distance(xl);
     if (d.distance < r) f(WallTouch{x.y >= 0.0 ? wall_side_plus : wall_side_minus, d.distance, to_v3(d.normal), V3{}});
   }
-  if (w.dam) {
+  if (check & wall_bit(wall_dam)) {
     const WallDistance d = ch.dam_distance(xl);
     if (d.distance < r) f(WallTouch{wall_dam, d.distance, to_v3(d.normal), V3{}});
   }
-  if (w.cap) {
+  if (check & wall_bit(wall_cap)) {
     const WallDistance d = ch.cap_distance(xl, w.cap_lift);
     if (d.distance < r) f(WallTouch{wall_cap, d.distance, to_v3(d.normal), w.cap_speed * to_v3(ch.normal(0.0))});
   }
@@ -48,7 +50,7 @@ struct Slots {
   int* partner;
   V3* spring;
   int used;
-  bool touched[max_contacts];
+  bool touched[max_wall_contacts];
   bool overflow = false;
   bool fresh = false;  // the last find() began a contact
   V3* find(int who) {
@@ -59,7 +61,7 @@ struct Slots {
         return &spring[k];
       }
     fresh = true;
-    if (used == max_contacts) {
+    if (used == max_wall_contacts) {
       overflow = true;
       return nullptr;
     }
@@ -94,37 +96,49 @@ V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_
   return {one(f.x, v.x), one(f.y, v.y), one(f.z, v.z)};
 }
 
-// Forces and torque on particle i from its partners and the walls; false on slot overflow.
-bool particle_forces(System& s, std::size_t i) {
+// The pairs of row i (each pair's force into its entry, summed for i) and the walls of i;
+// false on wall slot overflow. Writes only row i's entries and particle i.
+bool row_forces(System& s, std::size_t i) {
   Particles& p = s.p;
+  NeighbourList& nl = s.nl;
   const Model& m = s.model;
+  if (!p.active[i]) {  // removed: its pairs are over
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) nl.touching[static_cast<std::size_t>(k)] = 0;
+    return true;
+  }
   const double ri = p.radius[i];
   const V3 xi = p.position[i], vi = p.velocity_star[i], wi = p.omega_star[i];
-  Slots slots{&p.partner[i * max_contacts], &p.spring[i * max_contacts], p.used[i], {}};
   V3 f = (p.mass[i]) * m.gravity, t{}, base{};
   int contacts = 0;
   double load = 0.0;
-  for (int k = s.nl.start[i]; k < s.nl.start[i + 1]; ++k) {
-    const int j = s.nl.index[static_cast<std::size_t>(k)];
-    if (!p.active[j]) continue;
+  for (int q = nl.start[i]; q < nl.start[i + 1]; ++q) {
+    const auto k = static_cast<std::size_t>(q);
+    const auto j = static_cast<std::size_t>(nl.index[k]);
     const V3 d = xi - p.position[j];
     const double reach = ri + p.radius[j];
     const double dist2 = dot(d, d);
-    if (dist2 >= reach * reach) continue;
+    if (!p.active[j] || dist2 >= reach * reach) {
+      nl.touching[k] = 0;
+      continue;
+    }
     const double dist = std::sqrt(dist2);
     const V3 n = (1.0 / dist) * d;
     ContactGeometry g{n, reach - dist, (vi - p.velocity_star[j]) - cross(ri * wi + p.radius[j] * p.omega_star[j], n),
                       p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), ri * p.radius[j] / reach};
-    V3* spring = slots.find(p.id[j]);
-    if (!spring) return false;
-    if (slots.fresh) g.first_step_fraction = first_step_fraction(g, m.dt);
-    const ContactForce c = contact_force(g, m.particle, *spring, m.dt);
+    if (!nl.touching[k]) {  // a new contact: no spring yet
+      nl.touching[k] = 1;
+      nl.spring[k] = V3{};
+      g.first_step_fraction = first_step_fraction(g, m.dt);
+    }
+    const ContactForce c = contact_force(g, m.particle, nl.spring[k], m.dt);
+    nl.pair_force[k] = c.force;
     f += c.force;
     t += contact_torque(ri, n, c.force);
     ++contacts;
     load += c.normal;
   }
-  for_each_wall(s.walls, xi, ri, [&](const WallTouch& w) {
+  Slots slots{&p.wall_partner[i * max_wall_contacts], &p.wall_spring[i * max_wall_contacts], p.wall_used[i], {}};
+  for_each_wall(s.walls, walls_to_check(nl, s.walls, i), xi, ri, [&](const WallTouch& w) {
     ContactGeometry g{w.normal, ri - w.distance, (vi - cross(ri * wi, w.normal)) - w.velocity, p.mass[i], ri};
     V3* spring = slots.find(w.id);
     if (!spring) return;
@@ -137,11 +151,7 @@ bool particle_forces(System& s, std::size_t i) {
     load += c.normal;
   });
   if (slots.overflow) return false;
-  p.used[i] = slots.compact();
-  if (m.local_damping > 0.0) {
-    f = local_damping(f, vi, m.local_damping);
-    t = local_damping(t, wi, m.local_damping);
-  }
+  p.wall_used[i] = slots.compact();
   p.force[i] = f;
   p.torque[i] = t;
   p.contacts[i] = contacts;
@@ -150,26 +160,62 @@ bool particle_forces(System& s, std::size_t i) {
   return true;
 }
 
+// Particle j's share of the pairs (i, j), i < j, in increasing i: -F and the torque of F at
+// j's contact point; then the local damping of the total.
+void reverse_forces(System& s, std::size_t j) {
+  Particles& p = s.p;
+  const NeighbourList& nl = s.nl;
+  if (!p.active[j]) return;
+  const double rj = p.radius[j];
+  const V3 xj = p.position[j];
+  V3 f = p.force[j], t = p.torque[j];
+  int contacts = p.contacts[j];
+  double load = p.normal_load[j];
+  for (int q = nl.reverse_start[j]; q < nl.reverse_start[j + 1]; ++q) {
+    const auto k = static_cast<std::size_t>(nl.reverse_index[static_cast<std::size_t>(q)]);
+    if (!nl.touching[k]) continue;
+    const V3 d = p.position[static_cast<std::size_t>(nl.reverse_partner[static_cast<std::size_t>(q)])] - xj;
+    const V3 fk = nl.pair_force[k], nk = (1.0 / std::sqrt(dot(d, d))) * d;
+    f -= fk;
+    t += contact_torque(rj, -nk, -fk);
+    ++contacts;
+    load += dot(fk, nk);
+  }
+  const double alpha = s.model.local_damping;
+  if (alpha > 0.0) {
+    f = local_damping(f, p.velocity_star[j], alpha);
+    t = local_damping(t, p.omega_star[j], alpha);
+  }
+  p.force[j] = f;
+  p.torque[j] = t;
+  p.contacts[j] = contacts;
+  p.normal_load[j] = load;
+}
+
 }  // namespace
 
 void compute_forces(System& s) {
   Particles& p = s.p;
   const std::size_t n = p.size();
   const double h = 0.5 * s.model.dt;
-#pragma omp parallel for schedule(static) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
-    p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
-  }
+  if (s.nl.start.size() != n + 1) build_neighbours(s);
   bool overflow = false;
-#pragma omp parallel for schedule(dynamic, 128) reduction(|| : overflow) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    if (!particle_forces(s, i)) overflow = true;
+#pragma omp parallel if (n > 1024)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
+      p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
+    }
+#pragma omp for schedule(dynamic, 256) reduction(|| : overflow)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!row_forces(s, i)) overflow = true;
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j);
   }
   if (overflow)
-    throw RunError(fmt::format("t = {:.6f} s: a particle has more than {} contacts (overlaps far too large?)", s.time,
-                               max_contacts));
+    throw RunError(fmt::format("t = {:.6f} s: a particle touches more than {} walls at once (overlaps far too large?)",
+                               s.time, max_wall_contacts));
 }
 
 double kick_drift(Particles& p, double dt) {
@@ -198,8 +244,9 @@ double rolling_factor(int contacts, double exponent, double dt, double retarding
 
 void kick_rotate(Particles& p, const Model& m) {
   const double h = 0.5 * m.dt;
-  double factor[max_contacts + 1];
-  for (int c = 0; c <= max_contacts; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
+  constexpr int table = 32;
+  double factor[table];
+  for (int c = 0; c < table; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
@@ -207,7 +254,8 @@ void kick_rotate(Particles& p, const Model& m) {
     p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
     p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
     if (m.rolling == RollingModel::constraint) {
-      p.omega[i] = factor[p.contacts[i]] * p.omega[i];
+      const int c = p.contacts[i];
+      p.omega[i] = (c < table ? factor[c] : rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time)) * p.omega[i];
     } else if (m.rolling == RollingModel::torque) {  // (P9): M = -mu_r |F_n| omega / |omega|, never reversing
       const double w = norm(p.omega[i]);
       if (w == 0.0) continue;
@@ -241,12 +289,19 @@ long remove_outflow(System& s) {
     p.active[i] = 0;
     p.velocity[i] = p.omega[i] = p.force[i] = p.torque[i] = p.base_force[i] = V3{};
     p.contacts[i] = 0;
-    p.used[i] = 0;
+    p.wall_used[i] = 0;
     s.removed_mass += p.mass[i];
     ++removed;
   }
   s.removed += removed;
   return removed;
+}
+
+double max_radius(const Particles& p) {
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.active[i]) r = std::max(r, p.radius[i]);
+  return r;
 }
 
 void step(System& s, double max_speed) {
@@ -259,7 +314,9 @@ void step(System& s, double max_speed) {
                                         : std::string("NaN in the particle state")));
   if (s.walls.cap) s.walls.cap_lift = s.walls.cap_speed * s.time;
   remove_outflow(s);
-  if (neighbours_stale(s.p, s.nl)) build_neighbours(s.p, s.nl);
+  const long interval = s.nl.sort_interval;
+  if (interval > 0 && s.step % interval == 0) sort_particles(s, 2.0 * max_radius(s.p) + s.nl.skin);
+  if (neighbours_stale(s.p, s.nl, s.walls)) build_neighbours(s);
   compute_forces(s);
   kick_rotate(s.p, s.model);
   ++s.step;
@@ -276,11 +333,11 @@ Energy energy(const System& s) {
     e.potential -= p.mass[i] * dot(s.model.gravity, p.position[i]);
     for (int q = s.nl.start[i]; q < s.nl.start[i + 1]; ++q) {
       const int j = s.nl.index[static_cast<std::size_t>(q)];
-      if (static_cast<std::size_t>(j) < i || !p.active[j]) continue;
+      if (!p.active[j]) continue;
       const double ov = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
       if (ov > 0) e.elastic += 0.5 * k * ov * ov;
     }
-    for_each_wall(s.walls, p.position[i], p.radius[i], [&](const WallTouch& w) {
+    for_each_wall(s.walls, enabled_walls(s.walls), p.position[i], p.radius[i], [&](const WallTouch& w) {
       const double ov = p.radius[i] - w.distance;
       e.elastic += 0.5 * kw * ov * ov;
     });

@@ -1,7 +1,7 @@
 #pragma once
 // The DEM time step as named phases (velocity Verlet for translation and rotation):
-//   kick_drift (half kick, drift) -> move walls -> remove_outflow -> (rebuild neighbours) ->
-//   compute_forces -> kick_rotate (half kick, rotation resistance)
+//   kick_drift (half kick, drift) -> move walls -> remove_outflow -> (spatial sort) ->
+//   (rebuild neighbours) -> compute_forces -> kick_rotate (half kick, rotation resistance)
 // Each phase is a free function over the structure of arrays, parallel over particles.
 #include "dem/system.hpp"
 
@@ -19,6 +19,9 @@ void kick_rotate(Particles& p, const Model& m);
 double rolling_factor(int contacts, double exponent, double dt, double retarding_time);  // k_lambda^(dt/lambda)
 // Removes active particles past the chute end or fallen off it; returns the count removed.
 long remove_outflow(System& s);
+
+// The largest radius of an active particle.
+double max_radius(const Particles& p);
 
 // One whole step; throws RunError when a particle's speed exceeds max_speed or is NaN.
 void step(System& s, double max_speed = 50.0);

@@ -11,9 +11,9 @@ void Particles::resize(std::size_t n) {
   id.resize(n);
   active.resize(n, 1);
   contacts.resize(n);
-  used.resize(n);
-  partner.resize(n * max_contacts, no_partner);
-  spring.resize(n * max_contacts);
+  wall_used.resize(n);
+  wall_partner.resize(n * max_wall_contacts, no_partner);
+  wall_spring.resize(n * max_wall_contacts);
 }
 
 std::size_t Particles::add(V3 x, double r, double density) {
@@ -27,6 +27,12 @@ std::size_t Particles::add(V3 x, double r, double density) {
   id[i] = static_cast<int>(i);
   active[i] = 1;
   return i;
+}
+
+std::vector<std::size_t> id_order(const Particles& p) {
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) order[static_cast<std::size_t>(p.id[i])] = i;
+  return order;
 }
 
 }  // namespace cf::dem

@@ -1,6 +1,7 @@
 #pragma once
-// The DEM state: particles as a structure of arrays, their contact history in flat per-
-// particle slots keyed by the partner's id (walls have negative ids), the neighbour list, the
+// The DEM state: particles as a structure of arrays, the half neighbour list that carries the
+// particle-particle contact history (one entry per pair, moved to the new list by the pair's
+// ids at a rebuild), the wall contact history in flat per-particle slots keyed by wall id, the
 // walls and the model parameters. Kernels are free functions over these (dem/step.hpp).
 #include <climits>
 #include <cstddef>
@@ -13,8 +14,9 @@
 
 namespace cf::dem {
 
-// History slots per particle (particles and walls); more contacts stop the run (RunError).
-inline constexpr int max_contacts = 20;
+// Wall history slots per particle (a particle touches at most the surface and one more wall
+// in this geometry); more wall contacts stop the run (RunError).
+inline constexpr int max_wall_contacts = 3;
 inline constexpr int no_partner = INT_MIN;
 enum WallId : int { wall_surface = -1, wall_side_plus = -2, wall_side_minus = -3, wall_dam = -4, wall_cap = -5 };
 
@@ -31,27 +33,57 @@ struct Particles {
   std::vector<int> contacts;        // coordination number, walls included
   std::vector<double> normal_load;  // sum of F_n over the contacts, N, for (P9)
   std::vector<V3> base_force;       // force from the chute surface, lab frame, N
-  // Contact history: slots [i * max_contacts, i * max_contacts + used[i]).
-  std::vector<int> partner;
-  std::vector<V3> spring;
-  std::vector<int> used;
+  // Wall contact history: slots [i * max_wall_contacts, i * max_wall_contacts + wall_used[i]).
+  std::vector<int> wall_partner;
+  std::vector<V3> wall_spring;
+  std::vector<int> wall_used;
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);
-  // Append a sphere at rest; returns its index (= its id).
+  // Append a sphere at rest; returns its index (= its id until the arrays are sorted).
   std::size_t add(V3 x, double radius, double density);
 };
 
-// Full neighbour list (each particle lists every neighbour; each sums its own forces, so no
-// two threads write the same particle): linked cells hashed into a table, a Verlet skin, and a
-// rebuild when a particle has moved (or grown) by more than half the skin.
+// The array index of each particle in increasing id (ids are 0..size-1).
+std::vector<std::size_t> id_order(const Particles& p);
+
+// Particle-particle contact history independent of the particle order: for each contact the
+// pair's ids lo < hi and the tangential spring as seen from lo; CSR over lo.
+struct ContactHistory {
+  std::vector<int> start;  // size max id + 2
+  std::vector<int> partner;
+  std::vector<V3> spring;
+  std::size_t size() const { return partner.size(); }
+};
+
+// Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
+// by j; the reverse rows list, for each j, the entries (i, j) in increasing i. Each pair's
+// force is evaluated once into its entry and summed by both particles in the order of these
+// rows, so the sums never depend on the thread count or on when the list was built. A rebuild
+// when a particle has moved (or grown), or the cap has lifted, by more than half the skin.
 struct NeighbourList {
   double skin = 0.002;     // m
   std::vector<int> start;  // CSR, size + 1
-  std::vector<int> index;  // neighbours of i sorted by id: the force sum order never depends on the build
+  std::vector<int> index;
+  // Per entry: 1 while in contact; the tangential spring (as seen from i); the force on i of
+  // the last evaluation (the normal is recomputed from the positions, bit for bit).
+  std::vector<signed char> touching;
+  std::vector<V3> spring, pair_force;
+  std::vector<int> reverse_start, reverse_index, reverse_partner;  // entries k = (i, j) by j, and their i
+  // Walls within r + skin of each particle at the build (bits of wall_bit()); empty: all.
+  std::vector<unsigned char> near_walls;
   std::vector<V3> reference;
   std::vector<double> reference_radius;
+  double reference_cap_lift = 0.0;
+  unsigned char reference_walls = 0;  // enabled_walls() at the build
+  // History to carry into the next build instead of the list's own (after a sort or a restart).
+  ContactHistory pending;
+  bool has_pending = false;
   long builds = 0;
+  // Spatial (Morton) sort of the particle arrays every sort_interval steps (0: never); on the
+  // step count, so a resumed run sorts where the uninterrupted one did.
+  long sort_interval = 500;
+  long sorts = 0;
   // Scratch of the cell hash.
   std::vector<long long> cell;
   std::vector<int> bucket_start, bucket_particles;

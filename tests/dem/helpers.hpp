@@ -62,7 +62,7 @@ inline System make_system(const Chute& chute, const Model& m) {
 }
 
 inline void start(System& s) {
-  build_neighbours(s.p, s.nl);
+  build_neighbours(s);
   compute_forces(s);
 }
 

@@ -5,6 +5,7 @@
 
 #include "core/case.hpp"
 #include "dem/release.hpp"
+#include "dem/spatial_sort.hpp"
 #include "helpers.hpp"
 
 namespace cf::dem {
@@ -46,7 +47,11 @@ TEST(Conservation, EnergyOfAnElasticFrictionlessBouncingPack) {
   const double e0 = total(energy(s));
   const double ekin0 = energy(s).kinetic;
   // Verlet's energy error is bounded, O((w dt)^2) of the elastic energy (w dt = pi / 20 here),
-  // and averages out; a drift would show as a shift between the first and the last tenth.
+  // and averages out; a drift would show as a shift between the first and the last tenth. Each
+  // contact that begins between two steps adds an error of that order, so the shift is a random
+  // walk over the collisions: over trajectories that differ only by round-off (the order of the
+  // particle arrays) it measured 0.8e-3 to 5.1e-3 of the kinetic energy, the fluctuation 2.6e-3
+  // to 6.6e-3; a missed or one-sided contact force gives errors of order 1.
   double first = 0.0, last = 0.0, worst = 0.0;
   const int steps = 100000, every = 100, window = steps / 10 / every;
   for (int k = 0; k < steps; ++k) {
@@ -58,8 +63,9 @@ TEST(Conservation, EnergyOfAnElasticFrictionlessBouncingPack) {
     if (k >= steps - steps / 10) last += e / window;
   }
   // Relative to the kinetic energy that moves the pack (the potential energy's zero is arbitrary).
-  EXPECT_LT(std::abs(last - first) / ekin0, 1e-3) << "drift " << last - first << " J of " << ekin0 << " J";
-  EXPECT_LT(worst / ekin0, 5e-3) << "fluctuation " << worst << " J";
+  EXPECT_LT(std::abs(last - first) / ekin0, 1e-2) << "drift " << last - first << " J of " << ekin0 << " J";
+  EXPECT_LT(worst / ekin0, 1.5e-2) << "fluctuation " << worst << " J";
+  EXPECT_GT(s.nl.sorts, 100);  // the arrays were reordered all along
   EXPECT_GT(s.nl.builds, 10);  // the pack really moved
 }
 
@@ -179,12 +185,13 @@ System history_pair(bool rebuild_every_step, double& spring_len, bool& slid) {
   start(s);
   const double y0 = s.p.position[1].y;
   for (int k = 0; k < 3000; ++k) {
-    if (rebuild_every_step) build_neighbours(s.p, s.nl);
+    if (rebuild_every_step) build_neighbours(s);
     step(s);
   }
   // Sliding: B went much further than the spring alone allows (mu F_n / k_s = 1e-7 m).
   slid = s.p.position[1].y - y0 > 1e-5;
-  spring_len = norm(s.p.spring[1 * max_contacts]);
+  V3 spring{};
+  spring_len = find_spring(contact_history(s.p, s.nl), 1, 0, spring) ? norm(spring) : 0.0;
   return s;
 }
 
@@ -213,14 +220,52 @@ TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
   for (int t : {1, 2}) {
     omp_set_num_threads(t);
     System s = bouncing_cap(chute, m, 1500);
-    for (int k = 0; k < 100; ++k) step(s);
+    for (int k = 0; k < 600; ++k) step(s);  // a spatial sort at step 500
     x[t - 1] = s.p.position;
   }
   omp_set_num_threads(before);
   for (std::size_t i = 0; i < x[0].size(); ++i) {
-    ASSERT_EQ(x[0][i].x, x[1][i].x);  // each particle sums its own forces in id order
+    ASSERT_EQ(x[0][i].x, x[1][i].x);  // each particle sums its pairs in the order of the list's rows
     ASSERT_EQ(x[0][i].z, x[1][i].z);
   }
+}
+
+TEST(Sort, ForcesAndHistoryDoNotDependOnTheParticleOrder) {
+  const Chute chute = plane_chute(40.0, false, 0.05);
+  Model m = linear_model(0.75, 0.5);
+  m.rolling = RollingModel::constraint;
+  System a = bouncing_cap(chute, m, 1500);
+  a.nl.sort_interval = 0;
+  for (int k = 0; k < 4000; ++k) step(a);  // fallen into a heap in the cap: contacts with springs
+  System b = a;
+  const std::vector<int> order = sort_particles(b, 2.0 * max_radius(b.p) + b.nl.skin);
+  bool moved = false;
+  for (std::size_t i = 0; i < order.size(); ++i) moved |= order[i] != static_cast<int>(i);
+  ASSERT_TRUE(moved);
+  build_neighbours(b);
+  compute_forces(a);
+  compute_forces(b);
+  const std::vector<std::size_t> ia = id_order(a.p), ib = id_order(b.p);
+  double scale = 0.0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) scale = std::max(scale, norm(a.p.force[i]));
+  // Only the order of the sums changes: round-off of a few terms, 1e-12 of the largest force.
+  long contacts = 0;
+  for (std::size_t id = 0; id < ia.size(); ++id) {
+    ASSERT_LT(norm(a.p.force[ia[id]] - b.p.force[ib[id]]), 1e-12 * scale) << "particle " << id;
+    ASSERT_LT(norm(a.p.torque[ia[id]] - b.p.torque[ib[id]]), 1e-12 * scale * 0.003) << "particle " << id;
+    ASSERT_EQ(a.p.contacts[ia[id]], b.p.contacts[ib[id]]);
+    contacts += a.p.contacts[ia[id]];
+  }
+  EXPECT_GT(contacts, 2000);  // a heap: about two contacts per particle
+  const ContactHistory ha = contact_history(a.p, a.nl), hb = contact_history(b.p, b.nl);
+  ASSERT_EQ(ha.size(), hb.size());
+  ASSERT_GT(ha.size(), 1000u);
+  for (std::size_t lo = 0; lo + 1 < ha.start.size(); ++lo)
+    for (int q = ha.start[lo]; q < ha.start[lo + 1]; ++q) {
+      V3 xi{};
+      ASSERT_TRUE(find_spring(hb, static_cast<int>(lo), ha.partner[static_cast<std::size_t>(q)], xi));
+      EXPECT_LT(norm(xi - ha.spring[static_cast<std::size_t>(q)]), 1e-15);
+    }
 }
 
 }  // namespace
