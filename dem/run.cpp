@@ -106,7 +106,7 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
   const Chute chute = c.chute_geometry();
   System s;
   s.model = make_model(c, st);
-  s.nl.skin = getenv("CF_SKIN") ? atof(getenv("CF_SKIN")) : st.neighbour_skin;
+  s.nl.skin = st.neighbour_skin;
   const auto dem_path = o.out_dir / "dem.nc", ckpt_path = o.out_dir / "checkpoint.nc";
   StateInfo info = o.resume ? resume(c, chute, s, o) : fresh_start(c, st, chute, s, o);
   if (!s.walls.cap || s.walls.cap_lift > 1.0) s.walls.cap = false;
@@ -114,11 +114,14 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
   const long end_step = std::lround(c.output.end_time / s.model.dt);
   const auto wall0 = Clock::now();
   const double wall_before = info.wall_time;
+  double output_wall = 0.0;  // records and checkpoints: must not stall the loop
   auto checkpoint = [&](DemOutput& out, bool reopen) {
+    const auto t0 = Clock::now();
     out.writer->commit();
     info.wall_time = wall_before + seconds_since(wall0);
     write_state(ckpt_path, c, s, info, "chuteflow DEM checkpoint");
     if (reopen) out = open_output(dem_path, c, s, true, info.note);
+    output_wall += seconds_since(t0);
   };
 
   DemOutput out = open_output(dem_path, c, s, o.resume, info.note);
@@ -138,9 +141,11 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
       if (s.walls.cap && s.walls.cap_lift > 1.0) s.walls.cap = false;  // lifted clear away
       const auto rec = static_cast<std::size_t>(info.record);
       if (rec < steps.size() && s.step == steps[rec]) {
+        const auto t0 = Clock::now();
         write_record(out, rec, s, c);
         if (c.output.vtk) write_vtk(o.out_dir, rec, s);
         ++info.record;
+        output_wall += seconds_since(t0);
       }
       if (s.step % 100 == 0) progress.update(s.time, static_cast<double>(s.step - start_step) * n);
       if (o.should_stop()) {
@@ -174,9 +179,11 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
   const double simulated = s.time - static_cast<double>(start_step) * s.model.dt;
   o.log.info(
       "dem: {} particles, {} steps of {:.3g} s in {:.1f} s wall time ({:.1f} s per simulated second, "
-      "{:.3g} particle-steps/s), {} neighbour builds, {} removed at the chute end ({:.3f} kg)",
+      "{:.3g} particle-steps/s), {} neighbour builds, {} spatial sorts, output {:.1f} s ({:.1f} % of the wall "
+      "time), {} removed at the chute end ({:.3f} kg)",
       s.p.size(), s.step - start_step, s.model.dt, wall, simulated > 0 ? wall / simulated : 0.0,
-      wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.removed, s.removed_mass);
+      wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.nl.sorts, output_wall,
+      wall > 0 ? 100.0 * output_wall / wall : 0.0, s.removed, s.removed_mass);
 }
 
 }  // namespace cf::dem
