@@ -47,11 +47,8 @@ int main(int argc, char** argv) {
   measure(s, steps / 4);  // the first violent steps
   const long builds0 = s.nl.builds;
   const double t_closed = measure(s, steps);
-  fmt::print(
-      "closed cap:  {} particles, {} steps, {:.2f} s: {:.3g} particle-steps/s, {} neighbour builds, "
-      "{:.1f} neighbours per particle\n",
-      n, steps, t_closed, static_cast<double>(n * steps) / t_closed, s.nl.builds - builds0,
-      static_cast<double>(s.nl.index.size()) / static_cast<double>(n));
+  fmt::print("closed cap:  {} particles, {} steps, {:.2f} s: {:.3g} particle-steps/s, {} neighbour builds\n", n, steps,
+             t_closed, static_cast<double>(n * steps) / t_closed, s.nl.builds - builds0);
   s.walls = make_walls(chute, fc.base);
   measure(s, steps);  // falling free of the cap
   const long builds1 = s.nl.builds;

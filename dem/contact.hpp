@@ -67,11 +67,10 @@ struct Stiffness {
 
 inline Stiffness stiffness(const ContactGeometry& g, const ContactParams& p) {
   if (p.law == Law::linear) {  // (P1); c_s likewise with k_s
-    const double sqrt_m = std::sqrt(g.reduced_mass);
-    const double c_n = 2.0 * p.normal_damping_ratio * sqrt_m * std::sqrt(p.normal_stiffness);
-    const double c_t = p.shear_stiffness == p.normal_stiffness && p.shear_damping_ratio == p.normal_damping_ratio
-                           ? c_n
-                           : 2.0 * p.shear_damping_ratio * sqrt_m * std::sqrt(p.shear_stiffness);
+    const double root_n = std::sqrt(g.reduced_mass * p.normal_stiffness);
+    const double root_t =
+        p.shear_stiffness == p.normal_stiffness ? root_n : std::sqrt(g.reduced_mass * p.shear_stiffness);
+    const double c_n = 2.0 * p.normal_damping_ratio * root_n, c_t = 2.0 * p.shear_damping_ratio * root_t;
     return {p.normal_stiffness * g.overlap, c_n, p.shear_stiffness, c_t};
   }
   // (P3), damping after Tsuji et al. (1992) in the form of Antypov & Elliott (2011).

@@ -240,10 +240,14 @@ bool neighbours_stale(const Particles& p, const NeighbourList& nl) {
   return stale;
 }
 
+bool walls_stale(const NeighbourList& nl, const Walls& w) {
+  if (nl.near_walls.empty()) return false;  // every wall is checked
+  if (nl.reference_walls != enabled_walls(w)) return true;
+  return w.cap && std::abs(w.cap_lift - nl.reference_cap_lift) > 0.5 * nl.skin;
+}
+
 bool neighbours_stale(const Particles& p, const NeighbourList& nl, const Walls& w) {
-  if (!nl.near_walls.empty() && nl.reference_walls != enabled_walls(w)) return true;
-  if (w.cap && !nl.near_walls.empty() && std::abs(w.cap_lift - nl.reference_cap_lift) > 0.5 * nl.skin) return true;
-  return neighbours_stale(p, nl);
+  return walls_stale(nl, w) || neighbours_stale(p, nl);
 }
 
 }  // namespace cf::dem

@@ -14,6 +14,8 @@ void build_neighbours(System& s);
 // True when some active particle moved (or grew) by more than half the skin since the build,
 // or the cap has lifted by more than that.
 bool neighbours_stale(const Particles& p, const NeighbourList& nl, const Walls& w);
+// The walls' part of that: other walls switched on, or the cap lifted by more than half the skin.
+bool walls_stale(const NeighbourList& nl, const Walls& w);
 bool neighbours_stale(const Particles& p, const NeighbourList& nl);
 
 // The particle-particle contacts of the list (entries touching), by the pair's ids.

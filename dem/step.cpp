@@ -124,7 +124,8 @@ bool row_forces(System& s, std::size_t i) {
     const double dist = std::sqrt(dist2);
     const V3 n = (1.0 / dist) * d;
     ContactGeometry g{n, reach - dist, (vi - p.velocity_star[j]) - cross(ri * wi + p.radius[j] * p.omega_star[j], n),
-                      p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), ri * p.radius[j] / reach};
+                      p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
+                      m.particle.law == Law::linear ? 0.0 : ri * p.radius[j] / reach};  // R* only for (P3)
     if (!nl.touching[k]) {  // a new contact: no spring yet
       nl.touching[k] = 1;
       nl.spring[k] = V3{};
@@ -160,9 +161,36 @@ bool row_forces(System& s, std::size_t i) {
   return true;
 }
 
+// The rotation resistance per contact count, (P7, P8).
+struct RollingTable {
+  static constexpr int size = 32;
+  double factor[size];
+  explicit RollingTable(const Model& m) {
+    for (int c = 0; c < size; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
+  }
+};
+
+// The second half kick of particle i, then its rotation resistance.
+void final_kick(Particles& p, std::size_t i, const Model& m, const RollingTable& table) {
+  const double h = 0.5 * m.dt;
+  p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+  p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+  if (m.rolling == RollingModel::constraint) {
+    const int c = p.contacts[i];
+    p.omega[i] =
+        (c < RollingTable::size ? table.factor[c] : rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time)) *
+        p.omega[i];
+  } else if (m.rolling == RollingModel::torque) {  // (P9): M = -mu_r |F_n| omega / |omega|, never reversing
+    const double w = norm(p.omega[i]);
+    if (w == 0.0) return;
+    const double dw = m.rolling_friction * p.normal_load[i] * p.inv_inertia[i] * m.dt;
+    p.omega[i] = std::max(0.0, 1.0 - dw / w) * p.omega[i];
+  }
+}
+
 // Particle j's share of the pairs (i, j), i < j, in increasing i: -F and the torque of F at
-// j's contact point; then the local damping of the total.
-void reverse_forces(System& s, std::size_t j) {
+// j's contact point; then the local damping of the total; then, within a step, j's final kick.
+void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
   Particles& p = s.p;
   const NeighbourList& nl = s.nl;
   if (!p.active[j]) return;
@@ -190,6 +218,58 @@ void reverse_forces(System& s, std::size_t j) {
   p.torque[j] = t;
   p.contacts[j] = contacts;
   p.normal_load[j] = load;
+  if (kick) final_kick(p, j, s.model, *kick);
+}
+
+// Pass B (rows) and pass C (reverse rows, and the final kick if `kick`).
+void evaluate_forces(System& s, const RollingTable* kick) {
+  const std::size_t n = s.p.size();
+  bool overflow = false;
+#pragma omp parallel if (n > 1024)
+  {
+#pragma omp for schedule(dynamic, 256) reduction(|| : overflow)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!row_forces(s, i)) overflow = true;
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j, kick);
+  }
+  if (overflow)
+    throw RunError(fmt::format("t = {:.6f} s: a particle touches more than {} walls at once (overlaps far too large?)",
+                               s.time, max_wall_contacts));
+}
+
+// Pass A of a step: first half kick, drift, the velocities at which the forces are evaluated
+// (see Particles::velocity_star), and whether a particle moved by more than half the skin.
+struct Drift {
+  double vmax2;  // largest squared speed (NaN if any is NaN)
+  bool moved;
+};
+Drift kick_drift_star(Particles& p, const NeighbourList& nl, double dt) {
+  const double h = 0.5 * dt;
+  const std::size_t n = p.size();
+  const bool have_reference = nl.reference.size() == n;
+  const double limit = 0.5 * nl.skin;
+  double vmax2 = 0.0;
+  bool bad = false, moved = !have_reference;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(|| : bad, moved) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    const V3 dv = (h * p.inv_mass[i]) * p.force[i], dw = (h * p.inv_inertia[i]) * p.torque[i];
+    p.velocity[i] += dv;
+    p.omega[i] += dw;
+    p.position[i] += dt * p.velocity[i];
+    p.velocity_star[i] = p.velocity[i] + dv;
+    p.omega_star[i] = p.omega[i] + dw;
+    const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
+    if (!(v2 == v2)) bad = true;
+    vmax2 = std::max(vmax2, v2);
+    if (have_reference) {
+      const V3 d = p.position[i] - nl.reference[i];
+      const double grown = p.radius[i] - nl.reference_radius[i];
+      if (grown == 0.0 ? dot(d, d) > limit * limit : norm(d) + grown > limit) moved = true;
+    }
+  }
+  return {bad ? std::nan("") : vmax2, moved};
 }
 
 }  // namespace
@@ -199,23 +279,12 @@ void compute_forces(System& s) {
   const std::size_t n = p.size();
   const double h = 0.5 * s.model.dt;
   if (s.nl.start.size() != n + 1) build_neighbours(s);
-  bool overflow = false;
-#pragma omp parallel if (n > 1024)
-  {
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
-      p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
-    }
-#pragma omp for schedule(dynamic, 256) reduction(|| : overflow)
-    for (std::size_t i = 0; i < n; ++i)
-      if (!row_forces(s, i)) overflow = true;
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j);
+#pragma omp parallel for schedule(static) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
+    p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
   }
-  if (overflow)
-    throw RunError(fmt::format("t = {:.6f} s: a particle touches more than {} walls at once (overlaps far too large?)",
-                               s.time, max_wall_contacts));
+  evaluate_forces(s, nullptr);
 }
 
 double kick_drift(Particles& p, double dt) {
@@ -243,26 +312,11 @@ double rolling_factor(int contacts, double exponent, double dt, double retarding
 }
 
 void kick_rotate(Particles& p, const Model& m) {
-  const double h = 0.5 * m.dt;
-  constexpr int table = 32;
-  double factor[table];
-  for (int c = 0; c < table; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
+  const RollingTable table(m);
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-    if (m.rolling == RollingModel::constraint) {
-      const int c = p.contacts[i];
-      p.omega[i] = (c < table ? factor[c] : rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time)) * p.omega[i];
-    } else if (m.rolling == RollingModel::torque) {  // (P9): M = -mu_r |F_n| omega / |omega|, never reversing
-      const double w = norm(p.omega[i]);
-      if (w == 0.0) continue;
-      const double dw = m.rolling_friction * p.normal_load[i] * p.inv_inertia[i] * m.dt;
-      p.omega[i] = std::max(0.0, 1.0 - dw / w) * p.omega[i];
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.active[i]) final_kick(p, i, m, table);
 }
 
 long remove_outflow(System& s) {
@@ -306,19 +360,24 @@ double max_radius(const Particles& p) {
 
 void step(System& s, double max_speed) {
   const double dt = s.model.dt;
-  const double v2 = kick_drift(s.p, dt);
+  const Drift drift = kick_drift_star(s.p, s.nl, dt);
+  const double v2 = drift.vmax2;
   s.time = static_cast<double>(s.step + 1) * dt;
   if (!(v2 <= max_speed * max_speed))
     throw RunError(fmt::format("t = {:.6f} s: {} (the contact stiffness or time step may be wrong)", s.time,
                                v2 == v2 ? fmt::format("a particle moves at {:.3g} m/s", std::sqrt(v2))
                                         : std::string("NaN in the particle state")));
   if (s.walls.cap) s.walls.cap_lift = s.walls.cap_speed * s.time;
-  remove_outflow(s);
+  if (s.step % outflow_interval == 0) remove_outflow(s);
   const long interval = s.nl.sort_interval;
-  if (interval > 0 && s.step % interval == 0) sort_particles(s, 2.0 * max_radius(s.p) + s.nl.skin);
-  if (neighbours_stale(s.p, s.nl, s.walls)) build_neighbours(s);
-  compute_forces(s);
-  kick_rotate(s.p, s.model);
+  bool rebuild = drift.moved || walls_stale(s.nl, s.walls);
+  if (interval > 0 && s.step % interval == 0) {
+    sort_particles(s, 2.0 * max_radius(s.p) + s.nl.skin);
+    rebuild = true;
+  }
+  if (rebuild) build_neighbours(s);
+  const RollingTable table(s.model);
+  evaluate_forces(s, &table);
   ++s.step;
 }
 

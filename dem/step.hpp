@@ -1,8 +1,10 @@
 #pragma once
 // The DEM time step as named phases (velocity Verlet for translation and rotation):
-//   kick_drift (half kick, drift) -> move walls -> remove_outflow -> (spatial sort) ->
-//   (rebuild neighbours) -> compute_forces -> kick_rotate (half kick, rotation resistance)
-// Each phase is a free function over the structure of arrays, parallel over particles.
+//   A: half kick, drift, force velocities, displacement check -> move walls -> (remove_outflow)
+//   -> (spatial sort) -> (rebuild neighbours) -> B: pair forces by rows, walls -> C: reverse
+//   rows, half kick, rotation resistance.
+// The passes are free functions over the structure of arrays, parallel over particles; the
+// kernels below are the same physics one at a time, for the tests.
 #include "dem/system.hpp"
 
 namespace cf::dem {
@@ -22,6 +24,10 @@ long remove_outflow(System& s);
 
 // The largest radius of an active particle.
 double max_radius(const Particles& p);
+
+// Particles past the chute end are removed on every outflow_interval-th step (the check maps
+// every particle to the chute frame; a removed particle only leaves the bookkeeping).
+inline constexpr long outflow_interval = 8;
 
 // One whole step; throws RunError when a particle's speed exceeds max_speed or is NaN.
 void step(System& s, double max_speed = 50.0);
