@@ -40,13 +40,18 @@ std::string release(const Case& c, const Settings& st, const Chute& chute, Syste
     System cached;
     cached.model = s.model;
     cached.nl.skin = s.nl.skin;
-    const StateInfo info = read_state(cache, cached);
-    if (info.key == key) {
-      o.log.info("dem: reusing the settled cap {} ({})", cache.string(), info.note);
-      s.p = std::move(cached.p);
-      return info.note;
+    try {
+      const StateInfo info = read_state(cache, cached);
+      if (info.key == key) {
+        o.log.info("dem: reusing the settled cap {} ({})", cache.string(), info.note);
+        s.p = std::move(cached.p);
+        s.nl = std::move(cached.nl);  // the contact history, carried into the first build
+        return info.note;
+      }
+      o.log.info("dem: {} is of another release, material or contact model; settling anew", cache.string());
+    } catch (const InputError& e) {
+      o.log.info("dem: {} cannot be reused ({}); settling anew", cache.string(), e.what());
     }
-    o.log.info("dem: {} is of another release, material or contact model; settling anew", cache.string());
   }
   const auto t0 = Clock::now();
   const SettleReport r = settle_cap(c, st, chute, s, o.log);
@@ -89,7 +94,7 @@ StateInfo fresh_start(const Case& c, const Settings& st, const Chute& chute, Sys
   s.walls = make_walls(chute, c);
   s.time = 0.0;
   s.step = 0;
-  build_neighbours(s.p, s.nl);
+  build_neighbours(s);
   compute_forces(s);
   return info;
 }
@@ -109,11 +114,14 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
   const long end_step = std::lround(c.output.end_time / s.model.dt);
   const auto wall0 = Clock::now();
   const double wall_before = info.wall_time;
+  double output_wall = 0.0;  // records and checkpoints: must not stall the loop
   auto checkpoint = [&](DemOutput& out, bool reopen) {
+    const auto t0 = Clock::now();
     out.writer->commit();
     info.wall_time = wall_before + seconds_since(wall0);
     write_state(ckpt_path, c, s, info, "chuteflow DEM checkpoint");
     if (reopen) out = open_output(dem_path, c, s, true, info.note);
+    output_wall += seconds_since(t0);
   };
 
   DemOutput out = open_output(dem_path, c, s, o.resume, info.note);
@@ -133,9 +141,11 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
       if (s.walls.cap && s.walls.cap_lift > 1.0) s.walls.cap = false;  // lifted clear away
       const auto rec = static_cast<std::size_t>(info.record);
       if (rec < steps.size() && s.step == steps[rec]) {
+        const auto t0 = Clock::now();
         write_record(out, rec, s, c);
         if (c.output.vtk) write_vtk(o.out_dir, rec, s);
         ++info.record;
+        output_wall += seconds_since(t0);
       }
       if (s.step % 100 == 0) progress.update(s.time, static_cast<double>(s.step - start_step) * n);
       if (o.should_stop()) {
@@ -169,9 +179,11 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
   const double simulated = s.time - static_cast<double>(start_step) * s.model.dt;
   o.log.info(
       "dem: {} particles, {} steps of {:.3g} s in {:.1f} s wall time ({:.1f} s per simulated second, "
-      "{:.3g} particle-steps/s), {} neighbour builds, {} removed at the chute end ({:.3f} kg)",
+      "{:.3g} particle-steps/s), {} neighbour builds, {} spatial sorts, output {:.1f} s ({:.1f} % of the wall "
+      "time), {} removed at the chute end ({:.3f} kg)",
       s.p.size(), s.step - start_step, s.model.dt, wall, simulated > 0 ? wall / simulated : 0.0,
-      wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.removed, s.removed_mass);
+      wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.nl.sorts, output_wall,
+      wall > 0 ? 100.0 * output_wall / wall : 0.0, s.removed, s.removed_mass);
 }
 
 }  // namespace cf::dem

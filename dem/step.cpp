@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/spatial_sort.hpp"
 
 namespace cf::dem {
 
@@ -20,24 +21,25 @@ struct WallTouch {
   V3 velocity;
 };
 
-// Visit the walls that particle i touches (distance < radius), in a fixed order.
+// Visit the walls (of the bits `check`) that particle i touches (distance < radius), in a
+// fixed order.
 template <class F>
-void for_each_wall(const Walls& w, V3 x, double r, F&& f) {
+void for_each_wall(const Walls& w, unsigned char check, V3 x, double r, F&& f) {
   const Chute& ch = *w.chute;
   const Vec3 xl = to_vec3(x);
-  if (w.surface && std::abs(x.y) <= 0.5 * ch.width()) {
+  if ((check & wall_bit(wall_surface)) && std::abs(x.y) <= 0.5 * ch.width()) {
     const ChutePoint c = ch.to_chute(xl);
     if (c.n < r && c.n > -r && c.s <= ch.length()) f(WallTouch{wall_surface, c.n, to_v3(ch.normal(c.s)), V3{}});
   }
-  if (w.side_walls) {
+  if (check & (wall_bit(wall_side_plus) | wall_bit(wall_side_minus))) {
     const WallDistance d = ch.side_wall_distance(xl);
     if (d.distance < r) f(WallTouch{x.y >= 0.0 ? wall_side_plus : wall_side_minus, d.distance, to_v3(d.normal), V3{}});
   }
-  if (w.dam) {
+  if (check & wall_bit(wall_dam)) {
     const WallDistance d = ch.dam_distance(xl);
     if (d.distance < r) f(WallTouch{wall_dam, d.distance, to_v3(d.normal), V3{}});
   }
-  if (w.cap) {
+  if (check & wall_bit(wall_cap)) {
     const WallDistance d = ch.cap_distance(xl, w.cap_lift);
     if (d.distance < r) f(WallTouch{wall_cap, d.distance, to_v3(d.normal), w.cap_speed * to_v3(ch.normal(0.0))});
   }
@@ -48,7 +50,7 @@ struct Slots {
   int* partner;
   V3* spring;
   int used;
-  bool touched[max_contacts];
+  bool touched[max_wall_contacts];
   bool overflow = false;
   bool fresh = false;  // the last find() began a contact
   V3* find(int who) {
@@ -59,7 +61,7 @@ struct Slots {
         return &spring[k];
       }
     fresh = true;
-    if (used == max_contacts) {
+    if (used == max_wall_contacts) {
       overflow = true;
       return nullptr;
     }
@@ -94,37 +96,50 @@ V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_
   return {one(f.x, v.x), one(f.y, v.y), one(f.z, v.z)};
 }
 
-// Forces and torque on particle i from its partners and the walls; false on slot overflow.
-bool particle_forces(System& s, std::size_t i) {
+// The pairs of row i (each pair's force into its entry, summed for i) and the walls of i;
+// false on wall slot overflow. Writes only row i's entries and particle i.
+bool row_forces(System& s, std::size_t i) {
   Particles& p = s.p;
+  NeighbourList& nl = s.nl;
   const Model& m = s.model;
+  if (!p.active[i]) {  // removed: its pairs are over
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) nl.touching[static_cast<std::size_t>(k)] = 0;
+    return true;
+  }
   const double ri = p.radius[i];
   const V3 xi = p.position[i], vi = p.velocity_star[i], wi = p.omega_star[i];
-  Slots slots{&p.partner[i * max_contacts], &p.spring[i * max_contacts], p.used[i], {}};
   V3 f = (p.mass[i]) * m.gravity, t{}, base{};
   int contacts = 0;
   double load = 0.0;
-  for (int k = s.nl.start[i]; k < s.nl.start[i + 1]; ++k) {
-    const int j = s.nl.index[static_cast<std::size_t>(k)];
-    if (!p.active[j]) continue;
+  for (int q = nl.start[i]; q < nl.start[i + 1]; ++q) {
+    const auto k = static_cast<std::size_t>(q);
+    const auto j = static_cast<std::size_t>(nl.index[k]);
     const V3 d = xi - p.position[j];
     const double reach = ri + p.radius[j];
     const double dist2 = dot(d, d);
-    if (dist2 >= reach * reach) continue;
+    if (!p.active[j] || dist2 >= reach * reach) {
+      nl.touching[k] = 0;
+      continue;
+    }
     const double dist = std::sqrt(dist2);
     const V3 n = (1.0 / dist) * d;
     ContactGeometry g{n, reach - dist, (vi - p.velocity_star[j]) - cross(ri * wi + p.radius[j] * p.omega_star[j], n),
-                      p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]), ri * p.radius[j] / reach};
-    V3* spring = slots.find(p.id[j]);
-    if (!spring) return false;
-    if (slots.fresh) g.first_step_fraction = first_step_fraction(g, m.dt);
-    const ContactForce c = contact_force(g, m.particle, *spring, m.dt);
+                      p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
+                      m.particle.law == Law::linear ? 0.0 : ri * p.radius[j] / reach};  // R* only for (P3)
+    if (!nl.touching[k]) {  // a new contact: no spring yet
+      nl.touching[k] = 1;
+      nl.spring[k] = V3{};
+      g.first_step_fraction = first_step_fraction(g, m.dt);
+    }
+    const ContactForce c = contact_force(g, m.particle, nl.spring[k], m.dt);
+    nl.pair_force[k] = c.force;
     f += c.force;
     t += contact_torque(ri, n, c.force);
     ++contacts;
     load += c.normal;
   }
-  for_each_wall(s.walls, xi, ri, [&](const WallTouch& w) {
+  Slots slots{&p.wall_partner[i * max_wall_contacts], &p.wall_spring[i * max_wall_contacts], p.wall_used[i], {}};
+  for_each_wall(s.walls, walls_to_check(nl, s.walls, i), xi, ri, [&](const WallTouch& w) {
     ContactGeometry g{w.normal, ri - w.distance, (vi - cross(ri * wi, w.normal)) - w.velocity, p.mass[i], ri};
     V3* spring = slots.find(w.id);
     if (!spring) return;
@@ -137,11 +152,7 @@ bool particle_forces(System& s, std::size_t i) {
     load += c.normal;
   });
   if (slots.overflow) return false;
-  p.used[i] = slots.compact();
-  if (m.local_damping > 0.0) {
-    f = local_damping(f, vi, m.local_damping);
-    t = local_damping(t, wi, m.local_damping);
-  }
+  p.wall_used[i] = slots.compact();
   p.force[i] = f;
   p.torque[i] = t;
   p.contacts[i] = contacts;
@@ -150,26 +161,130 @@ bool particle_forces(System& s, std::size_t i) {
   return true;
 }
 
+// The rotation resistance per contact count, (P7, P8).
+struct RollingTable {
+  static constexpr int size = 32;
+  double factor[size];
+  explicit RollingTable(const Model& m) {
+    for (int c = 0; c < size; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
+  }
+};
+
+// The second half kick of particle i, then its rotation resistance.
+void final_kick(Particles& p, std::size_t i, const Model& m, const RollingTable& table) {
+  const double h = 0.5 * m.dt;
+  p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+  p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+  if (m.rolling == RollingModel::constraint) {
+    const int c = p.contacts[i];
+    p.omega[i] =
+        (c < RollingTable::size ? table.factor[c] : rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time)) *
+        p.omega[i];
+  } else if (m.rolling == RollingModel::torque) {  // (P9): M = -mu_r |F_n| omega / |omega|, never reversing
+    const double w = norm(p.omega[i]);
+    if (w == 0.0) return;
+    const double dw = m.rolling_friction * p.normal_load[i] * p.inv_inertia[i] * m.dt;
+    p.omega[i] = std::max(0.0, 1.0 - dw / w) * p.omega[i];
+  }
+}
+
+// Particle j's share of the pairs (i, j), i < j, in increasing i: -F and the torque of F at
+// j's contact point; then the local damping of the total; then, within a step, j's final kick.
+void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
+  Particles& p = s.p;
+  const NeighbourList& nl = s.nl;
+  if (!p.active[j]) return;
+  const double rj = p.radius[j];
+  const V3 xj = p.position[j];
+  V3 f = p.force[j], t = p.torque[j];
+  int contacts = p.contacts[j];
+  double load = p.normal_load[j];
+  for (int q = nl.reverse_start[j]; q < nl.reverse_start[j + 1]; ++q) {
+    const auto k = static_cast<std::size_t>(nl.reverse_index[static_cast<std::size_t>(q)]);
+    if (!nl.touching[k]) continue;
+    const V3 d = p.position[static_cast<std::size_t>(nl.reverse_partner[static_cast<std::size_t>(q)])] - xj;
+    const V3 fk = nl.pair_force[k], nk = (1.0 / std::sqrt(dot(d, d))) * d;
+    f -= fk;
+    t += contact_torque(rj, -nk, -fk);
+    ++contacts;
+    load += dot(fk, nk);
+  }
+  const double alpha = s.model.local_damping;
+  if (alpha > 0.0) {
+    f = local_damping(f, p.velocity_star[j], alpha);
+    t = local_damping(t, p.omega_star[j], alpha);
+  }
+  p.force[j] = f;
+  p.torque[j] = t;
+  p.contacts[j] = contacts;
+  p.normal_load[j] = load;
+  if (kick) final_kick(p, j, s.model, *kick);
+}
+
+// Pass B (rows) and pass C (reverse rows, and the final kick if `kick`).
+void evaluate_forces(System& s, const RollingTable* kick) {
+  const std::size_t n = s.p.size();
+  bool overflow = false;
+#pragma omp parallel if (n > 1024)
+  {
+#pragma omp for schedule(dynamic, 256) reduction(|| : overflow)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!row_forces(s, i)) overflow = true;
+#pragma omp for schedule(dynamic, 256)
+    for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j, kick);
+  }
+  if (overflow)
+    throw RunError(fmt::format("t = {:.6f} s: a particle touches more than {} walls at once (overlaps far too large?)",
+                               s.time, max_wall_contacts));
+}
+
+// Pass A of a step: first half kick, drift, the velocities at which the forces are evaluated
+// (see Particles::velocity_star), and whether a particle moved by more than half the skin.
+struct Drift {
+  double vmax2;  // largest squared speed (NaN if any is NaN)
+  bool moved;
+};
+Drift kick_drift_star(Particles& p, const NeighbourList& nl, double dt) {
+  const double h = 0.5 * dt;
+  const std::size_t n = p.size();
+  const bool have_reference = nl.reference.size() == n;
+  const double limit = 0.5 * nl.skin;
+  double vmax2 = 0.0;
+  bool bad = false, moved = !have_reference;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(|| : bad, moved) if (n > 1024)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!p.active[i]) continue;
+    const V3 dv = (h * p.inv_mass[i]) * p.force[i], dw = (h * p.inv_inertia[i]) * p.torque[i];
+    p.velocity[i] += dv;
+    p.omega[i] += dw;
+    p.position[i] += dt * p.velocity[i];
+    p.velocity_star[i] = p.velocity[i] + dv;
+    p.omega_star[i] = p.omega[i] + dw;
+    const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
+    if (!(v2 == v2)) bad = true;
+    vmax2 = std::max(vmax2, v2);
+    if (have_reference) {
+      const V3 d = p.position[i] - nl.reference[i];
+      const double grown = p.radius[i] - nl.reference_radius[i];
+      if (grown == 0.0 ? dot(d, d) > limit * limit : norm(d) + grown > limit) moved = true;
+    }
+  }
+  return {bad ? std::nan("") : vmax2, moved};
+}
+
 }  // namespace
 
 void compute_forces(System& s) {
   Particles& p = s.p;
   const std::size_t n = p.size();
   const double h = 0.5 * s.model.dt;
+  if (s.nl.start.size() != n + 1) build_neighbours(s);
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
     p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
   }
-  bool overflow = false;
-#pragma omp parallel for schedule(dynamic, 128) reduction(|| : overflow) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    if (!particle_forces(s, i)) overflow = true;
-  }
-  if (overflow)
-    throw RunError(fmt::format("t = {:.6f} s: a particle has more than {} contacts (overlaps far too large?)", s.time,
-                               max_contacts));
+  evaluate_forces(s, nullptr);
 }
 
 double kick_drift(Particles& p, double dt) {
@@ -197,24 +312,11 @@ double rolling_factor(int contacts, double exponent, double dt, double retarding
 }
 
 void kick_rotate(Particles& p, const Model& m) {
-  const double h = 0.5 * m.dt;
-  double factor[max_contacts + 1];
-  for (int c = 0; c <= max_contacts; ++c) factor[c] = rolling_factor(c, m.rolling_exponent, m.dt, m.retarding_time);
+  const RollingTable table(m);
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-    if (m.rolling == RollingModel::constraint) {
-      p.omega[i] = factor[p.contacts[i]] * p.omega[i];
-    } else if (m.rolling == RollingModel::torque) {  // (P9): M = -mu_r |F_n| omega / |omega|, never reversing
-      const double w = norm(p.omega[i]);
-      if (w == 0.0) continue;
-      const double dw = m.rolling_friction * p.normal_load[i] * p.inv_inertia[i] * m.dt;
-      p.omega[i] = std::max(0.0, 1.0 - dw / w) * p.omega[i];
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.active[i]) final_kick(p, i, m, table);
 }
 
 long remove_outflow(System& s) {
@@ -241,7 +343,7 @@ long remove_outflow(System& s) {
     p.active[i] = 0;
     p.velocity[i] = p.omega[i] = p.force[i] = p.torque[i] = p.base_force[i] = V3{};
     p.contacts[i] = 0;
-    p.used[i] = 0;
+    p.wall_used[i] = 0;
     s.removed_mass += p.mass[i];
     ++removed;
   }
@@ -249,19 +351,33 @@ long remove_outflow(System& s) {
   return removed;
 }
 
+double max_radius(const Particles& p) {
+  double r = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.active[i]) r = std::max(r, p.radius[i]);
+  return r;
+}
+
 void step(System& s, double max_speed) {
   const double dt = s.model.dt;
-  const double v2 = kick_drift(s.p, dt);
+  const Drift drift = kick_drift_star(s.p, s.nl, dt);
+  const double v2 = drift.vmax2;
   s.time = static_cast<double>(s.step + 1) * dt;
   if (!(v2 <= max_speed * max_speed))
     throw RunError(fmt::format("t = {:.6f} s: {} (the contact stiffness or time step may be wrong)", s.time,
                                v2 == v2 ? fmt::format("a particle moves at {:.3g} m/s", std::sqrt(v2))
                                         : std::string("NaN in the particle state")));
   if (s.walls.cap) s.walls.cap_lift = s.walls.cap_speed * s.time;
-  remove_outflow(s);
-  if (neighbours_stale(s.p, s.nl)) build_neighbours(s.p, s.nl);
-  compute_forces(s);
-  kick_rotate(s.p, s.model);
+  if (s.step % outflow_interval == 0) remove_outflow(s);
+  const long interval = s.nl.sort_interval;
+  bool rebuild = drift.moved || walls_stale(s.nl, s.walls);
+  if (interval > 0 && s.step % interval == 0) {
+    sort_particles(s, 2.0 * max_radius(s.p) + s.nl.skin);
+    rebuild = true;
+  }
+  if (rebuild) build_neighbours(s);
+  const RollingTable table(s.model);
+  evaluate_forces(s, &table);
   ++s.step;
 }
 
@@ -276,11 +392,11 @@ Energy energy(const System& s) {
     e.potential -= p.mass[i] * dot(s.model.gravity, p.position[i]);
     for (int q = s.nl.start[i]; q < s.nl.start[i + 1]; ++q) {
       const int j = s.nl.index[static_cast<std::size_t>(q)];
-      if (static_cast<std::size_t>(j) < i || !p.active[j]) continue;
+      if (!p.active[j]) continue;
       const double ov = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
       if (ov > 0) e.elastic += 0.5 * k * ov * ov;
     }
-    for_each_wall(s.walls, p.position[i], p.radius[i], [&](const WallTouch& w) {
+    for_each_wall(s.walls, enabled_walls(s.walls), p.position[i], p.radius[i], [&](const WallTouch& w) {
       const double ov = p.radius[i] - w.distance;
       e.elastic += 0.5 * kw * ov * ov;
     });
