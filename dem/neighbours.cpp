@@ -1,10 +1,11 @@
 #include "dem/neighbours.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <bit>
-#include <cstdint>
 #include <omp.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 
 namespace cf::dem {
 
@@ -113,7 +114,8 @@ void build_reverse(NeighbourList& nl, std::size_t n) {
   nl.count.assign(nl.reverse_start.begin(), nl.reverse_start.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const auto q = static_cast<std::size_t>(nl.count[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])]++);
+      const auto q =
+          static_cast<std::size_t>(nl.count[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])]++);
       nl.reverse_index[q] = k;
       nl.reverse_partner[q] = static_cast<int>(i);
     }

@@ -176,8 +176,9 @@ StateInfo read_state(const std::filesystem::path& path, System& s) {
   for (std::size_t q = 0; q < contacts; ++q) {
     const int lo = ids[2 * q];
     if (lo < 0 || lo > max_id || ids[2 * q + 1] <= lo || (q > 0 && lo < ids[2 * q - 2]))
-      throw InputError(fmt::format("{}: contact_ids[{}] = ({}, {}) is not a pair of particle ids lo < hi in increasing lo",
-                                   path.string(), q, lo, ids[2 * q + 1]));
+      throw InputError(
+          fmt::format("{}: contact_ids[{}] = ({}, {}) is not a pair of particle ids lo < hi in increasing lo",
+                      path.string(), q, lo, ids[2 * q + 1]));
     ++h.start[static_cast<std::size_t>(lo) + 1];
   }
   for (std::size_t k = 0; k + 1 < h.start.size(); ++k) h.start[k + 1] += h.start[k];
