@@ -37,9 +37,17 @@ void write_text_atomic(const std::filesystem::path& path, std::string_view text)
 
 // ---------------------------------------------------------------- Writer
 
+namespace {
+// Every record is written as whole chunks, so a small chunk cache per variable suffices; the
+// library's default (16-64 MB per variable) held 300 MB for the 16 fields of an 18,000-particle
+// dem.nc.
+void small_chunk_cache() { nc_set_chunk_cache(4u << 20, 31, 0.75f); }
+}  // namespace
+
 Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path)) {
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
   temp_ = temporary_name(final_);
+  small_chunk_cache();
   check(nc_create(temp_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_), "create");
 }
 
@@ -47,6 +55,7 @@ Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(fina
   if (!std::filesystem::exists(final_)) throw InputError(fmt::format("{}: no such file to continue", final_.string()));
   temp_ = temporary_name(final_);
   std::filesystem::copy_file(final_, temp_, std::filesystem::copy_options::overwrite_existing);
+  small_chunk_cache();
   const int status = nc_open(temp_.c_str(), NC_WRITE, &ncid_);
   if (status != NC_NOERR) {
     std::error_code ec;
