@@ -10,7 +10,7 @@ add_executable(bench_sh bench_sh.cpp)
 target_link_libraries(bench_sh PRIVATE chuteflow_app)
 
 # DEM side by side with LAMMPS (bench/compare_lammps.sh) and linear cost / memory in N
-# (docs/performance-dem-bench.md).
+# (docs/performance.md, DEM benchmarks).
 add_executable(bench_dem_plane dem_plane_bench.cpp)
 target_link_libraries(bench_dem_plane PRIVATE chuteflow_app)
 add_executable(bench_dem_box dem_box_bench.cpp)

@@ -9,7 +9,7 @@
 //                                        particle-steps per second, the centre-of-mass
 //                                        displacement in the chute frame and the peak memory
 //
-// Parameter map (docs/performance-dem-bench.md): ours damps a contact with c_n = 2 eta sqrt(m* k)
+// Parameter map (docs/performance.md, DEM benchmarks): ours damps a contact with c_n = 2 eta sqrt(m* k)
 // per pair (paper (P1)); LAMMPS's gran/hooke/history with F = m* gamma_n v_n has one gamma_n per
 // unit effective mass, so gamma_n = 2 eta sqrt(k / m*) at the mean m* (m_mean / 2 between
 // particles, m_mean at a wall, where m* = m_i). LAMMPS has no rolling constraint: our run uses

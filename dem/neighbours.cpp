@@ -228,28 +228,10 @@ void build_neighbours(System& s) {
   s.nl.reference_walls = enabled_walls(w);
 }
 
-bool neighbours_stale(const Particles& p, const NeighbourList& nl) {
-  const std::size_t n = p.size();
-  if (nl.reference.size() != n) return true;
-  const double limit = 0.5 * nl.skin;
-  bool stale = false;
-#pragma omp parallel for reduction(|| : stale) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    const double moved = norm(p.position[i] - nl.reference[i]) + (p.radius[i] - nl.reference_radius[i]);
-    if (moved > limit) stale = true;
-  }
-  return stale;
-}
-
 bool walls_stale(const NeighbourList& nl, const Walls& w) {
   if (nl.near_walls.empty()) return false;  // every wall is checked
   if (nl.reference_walls != enabled_walls(w)) return true;
   return w.cap && std::abs(w.cap_lift - nl.reference_cap_lift) > 0.5 * nl.skin;
-}
-
-bool neighbours_stale(const Particles& p, const NeighbourList& nl, const Walls& w) {
-  return walls_stale(nl, w) || neighbours_stale(p, nl);
 }
 
 }  // namespace cf::dem

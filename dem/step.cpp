@@ -287,24 +287,6 @@ void compute_forces(System& s) {
   evaluate_forces(s, nullptr);
 }
 
-double kick_drift(Particles& p, double dt) {
-  const double h = 0.5 * dt;
-  const std::size_t n = p.size();
-  double vmax2 = 0.0;
-  bool bad = false;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(|| : bad) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
-    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
-    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-    p.position[i] += dt * p.velocity[i];
-    const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
-    if (!(v2 == v2)) bad = true;
-    vmax2 = std::max(vmax2, v2);
-  }
-  return bad ? std::nan("") : vmax2;
-}
-
 double rolling_factor(int contacts, double exponent, double dt, double retarding_time) {
   if (contacts == 0) return 1.0;                                                     // (P7): free rotation
   const double k = 1.0 / (1.0 + std::pow(static_cast<double>(contacts), exponent));  // (P7)

@@ -11,9 +11,6 @@ namespace cf::dem {
 
 // Per-particle kernels, exposed for the tests.
 void compute_forces(System& s);
-// v += dt/2 F/m, omega += dt/2 T/I, x += dt v; returns the largest squared speed of an active
-// particle (NaN if any is NaN).
-double kick_drift(Particles& p, double dt);
 // The second half kick, then the rotation resistance:
 // (P7, P8): omega <- k_lambda^(dt / lambda) omega, k_lambda = 1 / (1 + c^n), 1 without contacts;
 // (P9): |omega| reduced by mu_r sum|F_n| dt / I, never reversed; "free": nothing.
