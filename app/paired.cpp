@@ -62,14 +62,6 @@ PairedState inspect(const fs::path& dir, const Case& c) {
   return s;
 }
 
-std::string toml_text(const TomlValue& v) {
-  std::ostringstream os;
-  os << toml::format(v, 0, 15);
-  std::string s = os.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
 // The case's [compare] keys as --set overrides: `compare` reads the case stored in dem.nc,
 // which was reused if it differs only in [compare]. The resolved section when this binary
 // reads it (every key, defaults included), else the keys given.

@@ -24,14 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string toml_text(const TomlValue& v) {
-  std::ostringstream os;
-  os << toml::format(v, 0, 15);
-  std::string s = os.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
 // Nested tables flatten to dotted keys: [set.dem] threads = 1 -> "dem.threads".
 void flatten(const TomlValue& t, const std::string& prefix, std::vector<std::pair<std::string, TomlValue>>& out) {
   for (const auto& [k, v] : t.as_table()) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <tuple>
 
+#include "core/geometry_output.hpp"
+
 namespace cf::compare {
 
 namespace {
@@ -143,11 +145,7 @@ void define_output(nc::Writer& w, const Case& c, const Grid& g, const Chute& chu
     t.standard_name = "time";
     w.var(t);
   }
-  w.var(spec("s", NC_DOUBLE, {"s"}, "m", "arc length along the chute profile (cell centre)"));
-  w.var(spec("y", NC_DOUBLE, {"y"}, "m", "across the chute from the centre line (cell centre)"));
-  w.var(spec("X", NC_DOUBLE, {"s"}, "m", "lab X (horizontal downslope) of the surface at s"));
-  w.var(spec("Z", NC_DOUBLE, {"s"}, "m", "lab Z (vertical up) of the surface at s"));
-  w.var(spec("zeta", NC_DOUBLE, {"s"}, "rad", "inclination of the surface at s"));
+  define_grid_coordinates(w);
   w.var(spec("station_s", NC_DOUBLE, {"station"}, "m", "s of the side-view profile station (on y = 0)"));
   for (const auto& f : fields) {
     w.var(spec(f.name, NC_FLOAT, {"time", "y", "s"}, f.units, f.long_name, true));
@@ -172,17 +170,7 @@ void define_output(nc::Writer& w, const Case& c, const Grid& g, const Chute& chu
   }
   w.standard_attributes(c, "chuteflow comparison: DEM coarse-grained onto the Savage-Hutter grid");
   w.end_define();
-  w.put(w.id("s"), g.s.data());
-  w.put(w.id("y"), g.y.data());
-  std::vector<double> X, Z, zeta;
-  for (double s : g.s) {
-    X.push_back(chute.X(s));
-    Z.push_back(chute.Z(s));
-    zeta.push_back(chute.zeta(s));
-  }
-  w.put(w.id("X"), X.data());
-  w.put(w.id("Z"), Z.data());
-  w.put(w.id("zeta"), zeta.data());
+  put_grid_coordinates(w, g, chute);
   if (!stations.empty()) w.put(w.id("station_s"), stations.data());
 }
 

@@ -10,44 +10,52 @@ signed char dam_mask_cell(const Chute& chute, const Grid& g, double s, double y)
   return chute.dam_cover(s - 0.5 * g.ds, s + 0.5 * g.ds, y - 0.5 * g.dy, y + 0.5 * g.dy) > 1e-9 ? 1 : 0;
 }
 
+void define_grid_coordinates(nc::Writer& w) {
+  const int vs =
+      w.var({"s", NC_DOUBLE, {"s"}, "m", "arc length along the chute profile from the top edge", "", {}, false});
+  const int vy = w.var({"y", NC_DOUBLE, {"y"}, "m", "cross-slope coordinate from the centre line", "", {}, false});
+  w.var({"X", NC_DOUBLE, {"s"}, "m", "lab X (horizontal, downslope) of the chute surface", "", {}, false});
+  w.var({"Z", NC_DOUBLE, {"s"}, "m", "lab Z (vertical, up) of the chute surface", "", {}, false});
+  w.var({"zeta", NC_DOUBLE, {"s"}, "rad", "inclination of the chute surface", "", {}, false});
+  w.att(vs, "axis", "X");
+  w.att(vy, "axis", "Y");
+}
+
+void put_grid_coordinates(nc::Writer& w, const Grid& grid, const Chute& chute) {
+  std::vector<double> X, Z, zeta;
+  for (double s : grid.s) {
+    X.push_back(chute.X(s));
+    Z.push_back(chute.Z(s));
+    zeta.push_back(chute.zeta(s));
+  }
+  w.put(w.id("s"), grid.s.data());
+  w.put(w.id("y"), grid.y.data());
+  w.put(w.id("X"), X.data());
+  w.put(w.id("Z"), Z.data());
+  w.put(w.id("zeta"), zeta.data());
+}
+
 void write_geometry(const Case& c, const Grid& grid, const std::filesystem::path& path) {
   const Chute chute = c.chute_geometry();
   nc::Writer w(path);
   w.dim("s", grid.ns());
   w.dim("y", grid.ny());
-  const int vs =
-      w.var({"s", NC_DOUBLE, {"s"}, "m", "arc length along the chute profile from the top edge", "", {}, false});
-  const int vy = w.var({"y", NC_DOUBLE, {"y"}, "m", "cross-slope coordinate from the centre line", "", {}, false});
-  const int vX =
-      w.var({"X", NC_DOUBLE, {"s"}, "m", "lab X (horizontal, downslope) of the chute surface", "", {}, false});
-  const int vZ = w.var({"Z", NC_DOUBLE, {"s"}, "m", "lab Z (vertical, up) of the chute surface", "", {}, false});
-  const int vzeta = w.var({"zeta", NC_DOUBLE, {"s"}, "rad", "inclination of the chute surface", "", {}, false});
+  define_grid_coordinates(w);
   const int vkappa = w.var({"kappa", NC_DOUBLE, {"s"}, "m-1", "curvature of the profile, -dzeta/ds", "", {}, false});
   const int vmask =
       w.var({"dam_mask", NC_BYTE, {"y", "s"}, "1", "1 where the dam covers any part of the cell", "", {}, true});
-  w.att(vs, "axis", "X");
-  w.att(vy, "axis", "Y");
   w.att(vmask, "flag_values", "0, 1");
   w.att(vmask, "flag_meanings", "open dam");
   w.standard_attributes(c, "chuteflow chute geometry");
   w.att("inclination_deg", c.chute.inclination_deg);
   w.att("transition_radius", chute.radius());
   w.end_define();
-  std::vector<double> X, Z, zeta, kappa;
-  for (double s : grid.s) {
-    X.push_back(chute.X(s));
-    Z.push_back(chute.Z(s));
-    zeta.push_back(chute.zeta(s));
-    kappa.push_back(chute.kappa(s));
-  }
+  std::vector<double> kappa;
+  for (double s : grid.s) kappa.push_back(chute.kappa(s));
   std::vector<signed char> mask;
   for (double y : grid.y)
     for (double s : grid.s) mask.push_back(dam_mask_cell(chute, grid, s, y));
-  w.put(vs, grid.s.data());
-  w.put(vy, grid.y.data());
-  w.put(vX, X.data());
-  w.put(vZ, Z.data());
-  w.put(vzeta, zeta.data());
+  put_grid_coordinates(w, grid, chute);
   w.put(vkappa, kappa.data());
   w.put(vmask, mask.data());
   w.commit();

@@ -4,6 +4,7 @@
 
 #include "core/case.hpp"
 #include "core/grid.hpp"
+#include "core/netcdf.hpp"
 
 namespace cf {
 
@@ -13,5 +14,11 @@ namespace cf {
 signed char dam_mask_cell(const Chute& chute, const Grid& grid, double s, double y);
 
 void write_geometry(const Case& c, const Grid& grid, const std::filesystem::path& path);
+
+// The SH grid's coordinates, shared by geometry.nc, sh.nc and compare.nc: s(s) and y(y) (the
+// axes, dimensions "s" and "y" defined by the caller), X(s), Z(s) of the surface in the lab
+// frame and its inclination zeta(s). Define before end_define(), put after.
+void define_grid_coordinates(nc::Writer& w);
+void put_grid_coordinates(nc::Writer& w, const Grid& grid, const Chute& chute);
 
 }  // namespace cf

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/geometry_output.hpp"
 #include "savage_hutter/phases.hpp"
 
 namespace cf::sh {
@@ -19,12 +20,7 @@ std::unique_ptr<Output> open_output(const Case& c, const Settings& st, const Mod
   w.dim("time", 0);
   w.dim("y", g.ny());
   w.dim("s", g.ns());
-  const int vs =
-      w.var({"s", NC_DOUBLE, {"s"}, "m", "arc length along the chute profile from the top edge", "", {}, false});
-  const int vy = w.var({"y", NC_DOUBLE, {"y"}, "m", "cross-slope coordinate from the centre line", "", {}, false});
-  const int vX =
-      w.var({"X", NC_DOUBLE, {"s"}, "m", "lab X (horizontal, downslope) of the chute surface", "", {}, false});
-  const int vZ = w.var({"Z", NC_DOUBLE, {"s"}, "m", "lab Z (vertical, up) of the chute surface", "", {}, false});
+  define_grid_coordinates(w);
   out->time = w.var({"time", NC_DOUBLE, {"time"}, "s", "time since the release", "time", {}, false});
   const std::vector<std::string> f3 = {"time", "y", "s"};
   out->h = w.var({"h", NC_FLOAT, f3, "m", "flow depth normal to the chute surface", "", {}, true, false});
@@ -62,8 +58,6 @@ std::unique_ptr<Output> open_output(const Case& c, const Settings& st, const Mod
                          false});
   out->front = w.var({"front_s", NC_DOUBLE, {"time"}, "m", "largest s with h above sh.dry_depth", "", {}, false});
   out->time_step = w.var({"time_step", NC_DOUBLE, {"time"}, "s", "last time step before the record", "", {}, false});
-  w.att(vs, "axis", "X");
-  w.att(vy, "axis", "Y");
   w.att(out->time, "axis", "T");
   w.att(vsolid, "flag_values", "0, 1");
   w.att(vsolid, "flag_meanings", "open solid");
@@ -75,18 +69,14 @@ std::unique_ptr<Output> open_output(const Case& c, const Settings& st, const Mod
   w.end_define();
 
   const Chute chute = c.chute_geometry();
-  std::vector<double> X, Z, b;
+  std::vector<double> b;
   std::vector<signed char> solid;
-  for (double s : g.s) X.push_back(chute.X(s)), Z.push_back(chute.Z(s));
   for (std::size_t iy = 2; iy + 2 < m.ny; ++iy)
     for (std::size_t ix = 2; ix + 2 < m.nx; ++ix) {
       b.push_back(m.b[m.index(ix, iy)]);
       solid.push_back(m.kind[m.index(ix, iy)] == cell_solid ? 1 : 0);
     }
-  w.put(vs, g.s.data());
-  w.put(vy, g.y.data());
-  w.put(vX, X.data());
-  w.put(vZ, Z.data());
+  put_grid_coordinates(w, g, chute);
   w.put(vb, b.data());
   w.put(vsolid, solid.data());
   const std::size_t n = g.ns() * g.ny();
