@@ -1,4 +1,5 @@
 // `chuteflow dem [CASE] [--out DIR] [--set KEY=VALUE] [--resume]`.
+#include "app/child.hpp"
 #include "app/commands.hpp"
 #include "app/full_case.hpp"
 #include "core/error.hpp"
@@ -9,8 +10,8 @@ namespace cf::app {
 int run_dem(const CommonArgs& a) {
   const FullCase fc = load_case(a.case_path, a.overrides);
   prepare_out_dir(a.out_dir);
-  dem::run(fc.base, fc.dem, a.run_options());
-  return exit_ok;
+  // Stopped by a signal: dem.nc and checkpoint.nc are written; 130 tells the caller it is not done.
+  return dem::run(fc.base, fc.dem, a.run_options()) ? exit_ok : exit_interrupted;
 }
 
 }  // namespace cf::app

@@ -1,6 +1,8 @@
 // `chuteflow sh [CASE] --out DIR`: the Savage-Hutter simulation, DIR/sh.nc.
+#include "app/child.hpp"
 #include "app/commands.hpp"
 #include "app/full_case.hpp"
+#include "core/error.hpp"
 #include "savage_hutter/run.hpp"
 
 namespace cf::app {
@@ -9,9 +11,9 @@ int run_sh(const CommonArgs& a) {
   const FullCase fc = load_case(a.case_path, a.overrides);
   prepare_out_dir(a.out_dir);
   const RunOptions o = a.run_options();
-  sh::run(fc.base, fc.sh, o);
+  if (!sh::run(fc.base, fc.sh, o)) return exit_interrupted;  // sh.nc holds the records so far
   o.log.info("wrote {}", (o.out_dir / "sh.nc").string());
-  return 0;
+  return exit_ok;
 }
 
 }  // namespace cf::app

@@ -101,7 +101,7 @@ StateInfo fresh_start(const Case& c, const Settings& st, const Chute& chute, Sys
 
 }  // namespace
 
-void run(const Case& c, const Settings& st, const RunOptions& o) {
+bool run(const Case& c, const Settings& st, const RunOptions& o) {
   if (st.threads > 0) omp_set_num_threads(static_cast<int>(st.threads));
   const Chute chute = c.chute_geometry();
   System s;
@@ -152,7 +152,7 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
         checkpoint(out, false);
         o.log.info("dem: stopped at t = {:.4f} s; {} and {} written; continue with --resume", s.time, dem_path.string(),
                    ckpt_path.string());
-        return;
+        return false;
       }
       if (seconds_since(last_checkpoint) > c.output.checkpoint_interval) {
         checkpoint(out, true);
@@ -184,6 +184,7 @@ void run(const Case& c, const Settings& st, const RunOptions& o) {
       s.p.size(), s.step - start_step, s.model.dt, wall, simulated > 0 ? wall / simulated : 0.0,
       wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.nl.sorts, output_wall,
       wall > 0 ? 100.0 * output_wall / wall : 0.0, s.removed, s.removed_mass);
+  return true;
 }
 
 }  // namespace cf::dem

@@ -7,8 +7,9 @@
 namespace cf::dem {
 
 // Runs the case and writes o.out_dir/dem.nc (plus settled.nc and checkpoint.nc next to it).
-// Honours o.resume and o.should_stop() (checkpoint, then return). Throws InputError for bad
-// input and RunError when the run fails (NaN, runaway particle, I/O), after writing what it can.
-void run(const Case& c, const Settings& s, const RunOptions& o);
+// Honours o.resume and o.should_stop() (checkpoint, then return false). Returns true when the
+// run reached output.end_time. Throws InputError for bad input and RunError when the run fails
+// (NaN, runaway particle, I/O), after writing what it can.
+bool run(const Case& c, const Settings& s, const RunOptions& o);
 
 }  // namespace cf::dem

@@ -21,7 +21,7 @@ void check_finite(const Solver& S) {
 }
 }  // namespace
 
-void run(const Case& c, const Settings& s, const RunOptions& o) {
+bool run(const Case& c, const Settings& s, const RunOptions& o) {
   if (s.threads > 0) omp_set_num_threads(static_cast<int>(s.threads));
   Solver S = make_solver(c, s);
   const double cells = static_cast<double>(S.model.grid.ns() * S.model.grid.ny());
@@ -50,8 +50,9 @@ void run(const Case& c, const Settings& s, const RunOptions& o) {
       "sh: t = {:.4g} s after {} steps; on the chute {:.4g} kg, out {:.4g} kg, traces removed {:.2g} kg, mass balance "
       "error {:.2g}",
       S.t, S.steps, rho * volume(S.model, S.w), rho * S.outflow, rho * S.traces, std::abs(total_volume(S) - v0) / v0);
-  if (o.should_stop())
-    o.log.warn("sh: stopped at t = {:.4g} s; {} holds the records so far", S.t, (o.out_dir / "sh.nc").string());
+  if (!o.should_stop()) return true;
+  o.log.warn("sh: stopped at t = {:.4g} s; {} holds the records so far", S.t, (o.out_dir / "sh.nc").string());
+  return false;
 }
 
 }  // namespace cf::sh

@@ -7,7 +7,8 @@
 namespace cf::sh {
 
 // Runs the case and writes o.out_dir/sh.nc. Honours o.should_stop() (writes what it has and
-// returns). Throws InputError for bad input and RunError when the run fails.
-void run(const Case& c, const Settings& s, const RunOptions& o);
+// returns false); true when the run reached output.end_time. Throws InputError for bad input
+// and RunError when the run fails.
+bool run(const Case& c, const Settings& s, const RunOptions& o);
 
 }  // namespace cf::sh

@@ -4,8 +4,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include "app/child.hpp"
 #include "app/full_case.hpp"
@@ -242,5 +246,35 @@ TEST(Child, ExitCodesAndStopForwarding) {
   EXPECT_LT(steady_seconds() - t1, 10.0);
   EXPECT_EQ(k[0].exit_code, 128 + SIGKILL);
   EXPECT_THROW(spawn("none", {"/nonexistent/program"}), RunError);
+  fs::remove_all(d);
+}
+
+// A solver stopped by a signal keeps what it wrote and exits 130, not 0: a caller (paired, a
+// script) must not take the run for finished.
+TEST(Child, AStoppedSolverExits130AndKeepsItsFiles) {
+  const fs::path d = temp_dir("stopped");
+  const std::string exe = CHUTEFLOW_EXE;
+  const std::vector<std::string> long_run = {"--set", "output.end_time=100", "-q"};
+  auto argv = [&](const std::string& cmd, std::vector<std::string> extra) {
+    std::vector<std::string> a = {exe, cmd, "--out", d.string()};
+    a.insert(a.end(), long_run.begin(), long_run.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  for (const auto& [cmd, extra, kept] :
+       {std::tuple{std::string("dem"), std::vector<std::string>{"--set", "release.particles=20"}, "checkpoint.nc"},
+        std::tuple{std::string("sh"), std::vector<std::string>{"--set", "sh.cells_s=64", "--set", "sh.cells_y=16"},
+                   "sh.nc"}}) {
+    std::atomic<bool> stop{false};
+    std::vector<Child> c = {spawn(cmd, argv(cmd, extra), d / (cmd + ".log"))};
+    std::thread t([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // past the start-up, far from 100 s
+      stop = true;
+    });
+    EXPECT_TRUE(wait_all(c, &stop));
+    t.join();
+    EXPECT_EQ(c[0].exit_code, exit_interrupted) << cmd << ": " << log_tail(d / (cmd + ".log"));
+    EXPECT_TRUE(fs::exists(d / kept)) << cmd;
+  }
   fs::remove_all(d);
 }

@@ -208,6 +208,44 @@ TEST(Rolling, ConstraintDecaysOmegaAsKLambdaToTheTOverLambda) {
   EXPECT_EQ(rolling_factor(0, 1.0, 0.01, 0.01), 1.0);
 }
 
+// The constraint (P8) is a viscous drag on the spin, not a static rolling resistance: a sphere
+// on a 20 deg plane, whose friction (25 deg) would hold it if it could not turn, rolls and
+// settles at the speed where gravity balances the drag; it never comes to rest. Exact (no
+// slip, one contact: k_lambda = 1/2 for every n): gamma = ln(1/k_lambda) / lambda,
+// I domega/dt = F r - I gamma omega, m dv/dt = m g sin(zeta) - F, v = omega r, so
+// v_terminal = g sin(zeta) r^2 m / (I gamma) = g sin(zeta) / (0.4 gamma), reached with the time
+// constant (1 + 0.4) / (0.4 gamma) = 0.05 s. Tolerance 1 %: the per-step factor
+// exp(-gamma dt) against the continuous drag is off by O(gamma dt) = 0.2 %, and at 0.6 s the
+// transient is exp(-12) of the start. This is why a dead zone of spheres keeps creeping round
+// the dam's edges (docs/validation.md).
+TEST(Rolling, ConstraintRollsAtATerminalSpeedInsteadOfStopping) {
+  const double zeta_deg = 20.0, zeta = deg_to_rad(zeta_deg);
+  const Chute chute = plane_chute(zeta_deg);
+  Model m = linear_model(0.75, std::tan(deg_to_rad(25.0)));
+  m.wall.shear_damping_ratio = 0.3;
+  m.rolling = RollingModel::constraint;
+  m.rolling_exponent = 0.75;
+  m.retarding_time = 0.01;
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.walls.surface = true;
+  const double overlap = sphere_mass(r) * 9.81 * std::cos(zeta) / k_n;
+  s.p.add(to_v3(chute.to_lab({1.0, 0.0, r - overlap})), r, density);
+  start(s);
+  const V3 tangent = to_v3(chute.tangent(1.0));
+  const double gamma = std::log(2.0) / m.retarding_time;
+  const double v_terminal = 9.81 * std::sin(zeta) / (0.4 * gamma);  // 0.121 m/s
+  double v_half = 0.0;
+  while (s.time < 0.6) {
+    step(s);
+    ASSERT_EQ(s.p.contacts[0], 1);
+    if (std::abs(s.time - 0.5) < 0.5 * s.model.dt) v_half = dot(s.p.velocity[0], tangent);
+  }
+  EXPECT_NEAR(v_half, v_terminal, 0.01 * v_terminal);
+  EXPECT_NEAR(dot(s.p.velocity[0], tangent), v_terminal, 0.01 * v_terminal);
+}
+
 TEST(Rolling, TorqueModelSlowsButNeverReverses) {
   const Chute chute = plane_chute(0.0);
   Model m = linear_model(0.75, 0.5);

@@ -43,7 +43,11 @@ def main(src):
             base, runs = vc.sweep_runs(small)
             expect(len(runs) == 2 and os.path.isfile(base), f"{name}: {len(runs)} runs, base {base}")
     base, runs = vc.sweep_runs(os.path.join(src, "cases", "sweeps", "calibration_40P1.toml"))
-    expect(len(runs) == 6, f"calibration grid: {len(runs)} runs, expected 2 x 3")
+    expect(len(runs) == 4, f"calibration grid: {len(runs)} runs, expected 2 x 2")
+    # When a cumulative series (mass over the dam top) reaches 99 % of its final value.
+    import validate_measure as vm
+    expect(vm.settled_by([0.0, 1.0, 2.0, 3.0], [0.0, 5.0, 9.95, 10.0]) == 2.0, "settled_by: 99 % at t = 2")
+    expect(vm.settled_by([0.0, 1.0], [0.0, 0.0]) == 0.0, "settled_by: nothing over the top")
     print("OK")
 
 
