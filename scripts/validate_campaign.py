@@ -18,15 +18,17 @@ TARGET_RETAINED = 17.5  # % of the released mass held back by the 80 mm dam at P
 PAPER_DEM_ACCURACY = 1.5  # points: the paper's DEM came within ±1.5 % of the experiment
 ACCEPT = 3.0  # points: the acceptance for our DEM
 
-# End times. Main cases: the paper's last snapshot, Fig. 8e at 8.2 s, shows the final deposit,
-# and the 17.5 % is the mass in it; Fig. 9 (45 deg) shows final deposits without a time, so the
-# same 8.2 s. The calibration uses the main case's time so that its chosen run *is* the main
-# case. Sensitivities: the avalanche comes to rest around 2-3 s (docs/tutorial.md) and the
-# paper's latest sensitivity snapshot is at 3.0 s (Fig. 7), so 4.0 s. docs/validation.md checks
-# for every run that the DEM is at rest at its end (kinetic energy and front).
-FULL = {"end_main": 8.2, "end_sens": 4.0, "common": []}
+# End times. Main case: the paper's last snapshot, Fig. 8e at 8.2 s, shows the final deposit,
+# and the 17.5 % is the mass in it; the calibration uses the same 8.2 s so that its chosen run
+# *is* the main case. The 45 deg dams (Fig. 9 shows deposits without a time): 4.0 s — the front
+# stops by about 1.2 s (40 deg P1; docs/validation.md shows it) and the overflow over the top is
+# over when it does; only the slow creep of the dead zone goes on. Sensitivities: 3.0 s, the
+# time of the paper's sensitivity snapshots (Fig. 7). These are what the campaign can afford on
+# two cores in about 2 h; docs/validation.md checks for every run whether the DEM is at rest at
+# its end and says so where it is not.
+FULL = {"end_main": 8.2, "end_dams": 4.0, "end_sens": 3.0, "common": []}
 # Smoke (CI): 200 particles, 0.3 s, short settling, a coarse SH grid, two points per sweep.
-SMOKE = {"end_main": 0.3, "end_sens": 0.3,
+SMOKE = {"end_main": 0.3, "end_dams": 0.3, "end_sens": 0.3,
          "common": ["release.particles=200", "dem.settle_max_time=0.2", "dem.grow_time=0.02",
                     "sh.cells_s=64", "sh.cells_y=33", "compare.wet_depth=0.0002"]}
 
@@ -48,6 +50,7 @@ def plan(out, smoke):
     mode = SMOKE if smoke else FULL
     c = mode["common"]
     main = [f"output.end_time={mode['end_main']}"] + c
+    dams = [f"output.end_time={mode['end_dams']}"] + c
     sens = [f"output.end_time={mode['end_sens']}"] + c
     sw = lambda n: os.path.join(CASES, "sweeps", n)  # noqa: E731
     topo = ["sh.obstacle=\"topography\""]
@@ -58,9 +61,9 @@ def plan(out, smoke):
              set=main + [stations(P1)], seed="calibration"),
         dict(name="case1_40P1_h80_topography", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"),
              frozen=True, set=main + [stations(P1)] + topo, seed="case1_40P1_h80"),
-        dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=main + [stations(P2)]),
+        dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=dams + [stations(P2)]),
         dict(name="dams_45P2_topography", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True,
-             set=main + [stations(P2)] + topo, seed="dams_45P2"),
+             set=dams + [stations(P2)] + topo, seed="dams_45P2"),
         dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
              set=sens + [stations(P1)]),

@@ -123,12 +123,14 @@ def header(c, steps, failed):
         L += [f"Frozen after the calibration (section 1), used unchanged by every other case: **phi = "
               f"{fz['internal_friction_deg']}°, delta = {fz['basal_friction_deg']}°** ({fz['method']}). "
               + paper_parameters(main), ""]
-    sens = c.sweep("stiffness")
-    L += [f"End times: {N(vm.safe(vm.end_time, main))} s for the 40° and 45° cases (the paper's last snapshot, "
-          f"Fig. 8e, shows the final deposit at 8.2 s; Fig. 9 shows final deposits without a time), "
-          f"{N(vm.safe(vm.end_time, sens[0][2])) if sens else 'n/a'} s for the sensitivities "
-          "(docs/tutorial.md: at rest around 2–3 s; the paper's latest sensitivity snapshot is at 3.0 s); "
-          "each run's rest check is in its section.", ""]
+    sens, dams = c.sweep("stiffness"), c.sweep("dams_45P2")
+    L += [f"End times: {N(vm.safe(vm.end_time, main))} s for the 40° P1 case and its calibration (the paper's "
+          "last snapshot, Fig. 8e, shows the final deposit at 8.2 s), "
+          f"{N(vm.safe(vm.end_time, dams[0][2])) if dams else 'n/a'} s for the 45° dams (Fig. 9 shows deposits "
+          "without a time; the front stops and the overflow ends well before, section 2), "
+          f"{N(vm.safe(vm.end_time, sens[0][2])) if sens else 'n/a'} s for the sensitivities (the time of the "
+          "paper's sensitivity snapshots, Fig. 7). Shorter ends than 8.2 s are what the campaign affords on two "
+          "cores; each run's rest check is in its section.", ""]
     L += ["Verdicts (\"agrees\" / \"disagrees\") use these thresholds, fixed before the runs:", ""]
     L += [f"- {THRESHOLD_TEXT[k]}: {v}" for k, v in THRESHOLDS.items()] + [""]
     if failed:
@@ -172,7 +174,7 @@ def time_reaching(t, front, s):
 
 def section1(c):
     L = ["## " + SECTIONS[0], "", "### Calibration of phi and delta", "",
-         "Once, on this case, by the sweep `cases/sweeps/calibration_40P1.toml` (a 2 x 3 grid of phi and delta; "
+         "Once, on this case, by the sweep `cases/sweeps/calibration_40P1.toml` (a 2 x 2 grid of phi and delta; "
          "its comments say why), every other parameter at the paper's value. The rule "
          "(`choose_friction` in scripts/validate_campaign.py, tested by `ctest -L validation`): the grid point "
          "nearest 17.5 % if within the paper's ±1.5 points; else delta interpolated linearly between the two "
@@ -201,7 +203,7 @@ def section1(c):
                   N(vm.safe(lambda: float(w.var("sh", "front_s")[-1]))),
                   N(vm.safe(lambda: float(tp.var("sh", "front_s")[-1]))) if tp else "n/a")]), "",
           f"The DEM holds back {P(rd)} against the experiment's 17.5 %: it **{word(abs(rd - 17.5) <= T)}** "
-          f"(threshold ±{T} points){retained_cause(c, rd, ke)}. The SH model holds back {P(rs)} (wall) and "
+          f"(threshold ±{T} points){retained_cause(c, rd, ke, w)}. The SH model holds back {P(rs)} (wall) and "
           f"{P(rt)} (topography): "
           f"it **{word(abs(rs - 17.5) <= T)}**" + ("" if abs(rs - 17.5) <= T else
                                                     "; likely cause: with delta below the incline angle a "
@@ -224,19 +226,45 @@ def section1(c):
     return L
 
 
-def retained_cause(c, rd, ke):
-    """A likely cause when the DEM misses 17.5 %, from the calibration's record and the rest check."""
+def retained_cause(c, rd, ke, w=None):
+    """A likely cause when the DEM misses 17.5 %, from the calibration's record, the run's own
+    retained-mass history and the rest check."""
     if not math.isfinite(rd) or abs(rd - 17.5) <= THRESHOLDS["retained"]:
         return ""
     if math.isfinite(ke) and ke >= THRESHOLDS["rest"]:
         return "; likely cause: the run ends before the deposit is at rest (below)"
+    why = []
     method = (c.frozen or {}).get("method", "")
-    if "not bracketed" in method:
-        return ("; likely cause: no point of the calibration grid comes near 17.5 % and none bracket it — "
-                "widen cases/sweeps/calibration_40P1.toml")
-    if "interpolated" in method:
-        return "; likely cause: the retained mass is not linear in delta between the two grid points"
-    return ""
+    grid = vm.safe(lambda: [v[2] for v in calibration_grid(c).values() if math.isfinite(v[2])], default=[])
+    if "not bracketed" in method and grid:
+        why.append(f"no point of the calibration grid comes near 17.5 % and none brackets it: over the whole "
+                   f"grid the friction angles move the retained mass only between {P(min(grid))} and "
+                   f"{P(max(grid))}, so phi and delta are not what limits it")
+    elif "interpolated" in method:
+        why.append("the retained mass is not linear in delta between the two grid points")
+    peak = vm.safe(vm.retained_peak, w, default=(math.nan, math.nan)) if w is not None else (math.nan, math.nan)
+    if math.isfinite(peak[0]) and peak[0] > rd + 1.0:
+        why.append(f"the dead zone held {P(peak[0])} at its fullest (t = {N(peak[1])} s) and drains to {P(rd)} "
+                   "by the end: spheres on its flanks keep rolling off round the dam's edges, because the "
+                   "rolling constraint (P8) damps the spin by k_lambda^(dt/lambda) each step but gives no "
+                   "static rolling resistance, where angular sand interlocks and stays")
+    lam = {float(v.get("dem.retarding_time", "nan")): r for _, v, r in c.sweep("retarding_time")}
+    if 0.001 in lam and 0.05 in lam:
+        a, b = vm.retained_percent(lam[0.001].dir), vm.retained_percent(lam[0.05].dir)
+        if math.isfinite(a) and math.isfinite(b):
+            lead = ("the spin drag is what matters" if a > b + 1.0 else
+                    "a stronger spin drag does not change it much either")
+            why.append(f"{lead}: at the end of the lambda sweep (section 3) the dead zone holds {P(a)} with "
+                       f"lambda = 0.001 s (50 times the drag) against {P(b)} with 0.05 s")
+    return ("; likely cause: " + "; ".join(why)) if why else ""
+
+
+def calibration_grid(c):
+    p = os.path.join(c.out, "calibration", "frozen.toml")
+    if not os.path.exists(p):
+        return {}
+    with open(p, "rb") as f:
+        return tomllib.load(f).get("grid", {})
 
 
 def surface_velocity_text(w):
@@ -291,20 +319,24 @@ def section2(c):
         label = f"{1e3 * float(values.get('dam.height', 'nan')):.0f} mm"
         tp = c.run("dams_45P2_topography", name)
         od = vm.safe(lambda: vm.overflow_dem(w)[0])
+        o99 = vm.safe(lambda: vm.settled_by(*vm.overflow_dem(w)[1:]))
         ow = vm.safe(lambda: vm.overflow_sh(w)[0])
         ot = vm.safe(lambda: vm.overflow_sh(tp)[0]) if tp else float("nan")
-        ke = vm.safe(vm.dem_rest, w, default=(float("nan"),) * 3)[0]
-        rows.append((label, P(od), P(ow), P(ot), P(vm.retained_percent(w.dir)), P(vm.retained_percent(w.dir, "sh")),
-                     N(vm.safe(vm.runout_p99, w)), N(vm.safe(vm.attr, w, "runout_sh")), N(ke)))
+        ke, tstop, _ = vm.safe(vm.dem_rest, w, default=(float("nan"),) * 3)
+        rows.append((label, P(od), N(o99), P(ow), P(ot), P(vm.retained_percent(w.dir)),
+                     P(vm.retained_percent(w.dir, "sh")), N(vm.safe(vm.runout_p99, w)),
+                     N(vm.safe(vm.attr, w, "runout_sh")), N(tstop), N(ke)))
         runs.append((label, w))
         over.append((label, w, tp, od))
     if not runs:
         return L + ["No run of dams_45P2 finished."]
-    L += [table(["dam", "over the top: DEM", "SH wall", "SH topography", "retained DEM", "retained SH",
-                 "run-out DEM p99 (m)", "run-out SH (m)", "DEM KE end/peak"], rows), "",
+    L += [table(["dam", "over the top: DEM", "DEM 99 % of it by (s)", "SH wall", "SH topography", "retained DEM",
+                 "retained SH", "run-out DEM p99 (m)", "run-out SH (m)", "DEM last t with KE > 1 % peak (s)",
+                 "DEM KE end/peak"], rows), "",
           "Over the top: the mass whose path crosses the dam's mid-plane within its width (DEM: particle "
           "paths between records; SH: h u over the dam's cell column, integrated in time), % of the released "
-          "mass. Run-out: DEM the 99th percentile of the particles' s, SH the largest s of a wetted cell.", ""]
+          "mass; the next column is when the DEM's had reached 99 % of its final value. Run-out: DEM the 99th "
+          "percentile of the particles' s, SH the largest s of a wetted cell.", ""]
     th = THRESHOLDS["overflow"]
     for label, _, _, od in over:
         expect = "stops the overflow" if label == "80 mm" else "does not stop it" if label == "20 mm" else None

@@ -48,6 +48,13 @@ def retained_series(r, model):
     return r.time(model), 100.0 * r.var(model, "mass_retained") / model_mass(r, model)
 
 
+def retained_peak(r, model="dem"):
+    """(largest retained mass over the run in % of the released mass, its time)."""
+    tt, m = retained_series(r, model)
+    i = int(np.nanargmax(m))
+    return float(m[i]), float(tt[i])
+
+
 def retained_at(r, model, t):
     tt, m = retained_series(r, model)
     return float(m[nearest(tt, t)])
@@ -109,6 +116,15 @@ def overflow_dem(r):
     m0 = float(np.nansum(m))
     series = np.array([np.sum(m[idx][over & (k <= j)]) for j in range(len(t))]) * 100.0 / m0
     return float(series[-1]) if len(series) else NAN, t, series
+
+
+def settled_by(t, series, share=0.99):
+    """The first time a cumulative series reaches `share` of its final value (0 if it stays 0)."""
+    t, series = np.asarray(t, dtype=float), np.asarray(series, dtype=float)
+    final = float(series[-1]) if len(series) else NAN
+    if not final > 0:
+        return 0.0 if final == 0 else NAN
+    return float(t[np.nonzero(series >= share * final)[0][0]])
 
 
 def overflow_sh(r):
