@@ -261,14 +261,24 @@ TEST(Child, AStoppedSolverExits130AndKeepsItsFiles) {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
-  for (const auto& [cmd, extra, kept] :
-       {std::tuple{std::string("dem"), std::vector<std::string>{"--set", "release.particles=20"}, "checkpoint.nc"},
+  // Each is stopped once it is in its time loop (its handler installed): the DEM has written
+  // settled.nc, the SH model has its (temporary) sh.nc open; both are then far from t = 100 s.
+  auto has = [&](const std::string& part) {
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().filename().string().find(part) != std::string::npos) return true;
+    return false;
+  };
+  for (const auto& [cmd, extra, started, kept] :
+       {std::tuple{std::string("dem"), std::vector<std::string>{"--set", "release.particles=20"}, "settled.nc",
+                   "checkpoint.nc"},
         std::tuple{std::string("sh"), std::vector<std::string>{"--set", "sh.cells_s=64", "--set", "sh.cells_y=16"},
-                   "sh.nc"}}) {
+                   "sh.nc", "sh.nc"}}) {
     std::atomic<bool> stop{false};
     std::vector<Child> c = {spawn(cmd, argv(cmd, extra), d / (cmd + ".log"))};
-    std::thread t([&] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // past the start-up, far from 100 s
+    std::thread t([&, started = started] {
+      const double t0 = steady_seconds();
+      while (!has(started) && steady_seconds() - t0 < 60.0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
       stop = true;
     });
     EXPECT_TRUE(wait_all(c, &stop));
