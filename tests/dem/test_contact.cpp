@@ -127,14 +127,20 @@ TEST(Restitution, HertzMindlinIsElasticWithoutDampingAndDissipatesWithIt) {
 }
 
 // A sphere (d = 5 mm) in equilibrium on a plane of inclination zeta; returns the velocity along
-// the slope at t1 and t2 and the displacement at t2.
+// the slope at t1 and t2 and the displacement at t2. `constraint`: the paper's rolling
+// constraint (P7, P8) with lambda = 0.01 s, n = 0.75.
 struct Slide {
   double v1, v2, moved;
 };
-Slide on_incline(double zeta_deg, double mu, bool rotation, double t1, double t2) {
+Slide on_incline(double zeta_deg, double mu, bool rotation, double t1, double t2, bool constraint = false) {
   const Chute chute = plane_chute(zeta_deg);
   Model m = linear_model(0.75, mu);
   m.wall.shear_damping_ratio = 0.3;
+  if (constraint) {
+    m.rolling = RollingModel::constraint;
+    m.rolling_exponent = 0.75;
+    m.retarding_time = 0.01;
+  }
   const double r = 0.0025;
   m.dt = step_for(sphere_mass(r));
   System s = make_system(chute, m);
@@ -219,31 +225,12 @@ TEST(Rolling, ConstraintDecaysOmegaAsKLambdaToTheTOverLambda) {
 // transient is exp(-12) of the start. This is why a dead zone of spheres keeps creeping round
 // the dam's edges (docs/validation.md).
 TEST(Rolling, ConstraintRollsAtATerminalSpeedInsteadOfStopping) {
-  const double zeta_deg = 20.0, zeta = deg_to_rad(zeta_deg);
-  const Chute chute = plane_chute(zeta_deg);
-  Model m = linear_model(0.75, std::tan(deg_to_rad(25.0)));
-  m.wall.shear_damping_ratio = 0.3;
-  m.rolling = RollingModel::constraint;
-  m.rolling_exponent = 0.75;
-  m.retarding_time = 0.01;
-  const double r = 0.0025;
-  m.dt = step_for(sphere_mass(r));
-  System s = make_system(chute, m);
-  s.walls.surface = true;
-  const double overlap = sphere_mass(r) * 9.81 * std::cos(zeta) / k_n;
-  s.p.add(to_v3(chute.to_lab({1.0, 0.0, r - overlap})), r, density);
-  start(s);
-  const V3 tangent = to_v3(chute.tangent(1.0));
-  const double gamma = std::log(2.0) / m.retarding_time;
+  const double zeta = deg_to_rad(20.0);
+  const Slide sl = on_incline(20.0, std::tan(deg_to_rad(25.0)), true, 0.5, 0.6, true);
+  const double gamma = std::log(2.0) / 0.01;                        // ln(1 / k_lambda) / lambda, c = 1
   const double v_terminal = 9.81 * std::sin(zeta) / (0.4 * gamma);  // 0.121 m/s
-  double v_half = 0.0;
-  while (s.time < 0.6) {
-    step(s);
-    ASSERT_EQ(s.p.contacts[0], 1);
-    if (std::abs(s.time - 0.5) < 0.5 * s.model.dt) v_half = dot(s.p.velocity[0], tangent);
-  }
-  EXPECT_NEAR(v_half, v_terminal, 0.01 * v_terminal);
-  EXPECT_NEAR(dot(s.p.velocity[0], tangent), v_terminal, 0.01 * v_terminal);
+  EXPECT_NEAR(sl.v1, v_terminal, 0.01 * v_terminal);
+  EXPECT_NEAR(sl.v2, v_terminal, 0.01 * v_terminal);
 }
 
 TEST(Rolling, TorqueModelSlowsButNeverReverses) {
