@@ -305,11 +305,34 @@ def froude_text(r, t, name, fig_name, expect_subcritical=True):
     return L
 
 
-OVERFLOW_CAUSE = {
-    "80 mm": " Likely cause: spheres roll over the dam's edge where angular sand jams (the paper's own remark "
-             "on Fig. 8c), or the friction frozen at 40° is too low for the faster 45° flow.",
-    "20 mm": " Likely cause: the friction frozen at 40° builds a dead zone that the 45° flow cannot "
-             "override, or the run ended before the overflow (see its end time)."}
+def overflow_cause(label, w, o99):
+    """A likely cause when a dam's overflow verdict disagrees, from the run's own timing."""
+    if label == "20 mm":
+        return (" Likely cause: the friction frozen at 40° builds a dead zone that the 45° flow cannot "
+                "override, or the run ended before the overflow (see its end time).")
+    arrive = vm.safe(lambda: time_reaching(w.time("dem"), w.var("dem", "front_s"), w.get("dam", "position")))
+    if math.isfinite(arrive) and math.isfinite(o99):
+        return (f" Likely cause: the front reaches the dam at t = {N(arrive)} s and 99 % of the overflow has "
+                f"passed by {N(o99)} s, during the first impact: the fast, dilute front of rolling spheres runs "
+                "up the face and is thrown over the top, where the denser front of angular "
+                "sand is slower and jams (the paper notes that the spheres' flow is more dispersive).")
+    return " Likely cause: spheres roll over the dam's edge where angular sand jams."
+
+
+def sh_wall_heights(runs):
+    """Whether the SH wall obstacle's final depth differs between the dam heights at all."""
+    import numpy as np
+    hs = [vm.safe(lambda r=r: np.nan_to_num(np.asarray(r.var("sh", "h", -1), dtype=float)), default=None)
+          for _, r in runs]
+    hs = [h for h in hs if h is not None]
+    if len(hs) < 2 or any(h.shape != hs[0].shape for h in hs):
+        return []
+    d = max(float(np.max(np.abs(h - hs[0]))) for h in hs[1:])
+    if d < 1e-6:
+        return ["- SH (wall): the final depth is the same for every dam height (largest difference "
+                f"{d:.2g} m): the wall treatment makes the dam's cells solid whatever its height, so it cannot "
+                "tell a 20 mm dam from an 80 mm one; the topography treatment can (section 5)."]
+    return [f"- SH (wall): the final depths of the dam heights differ by up to {1e3 * d:.3g} mm."]
 
 
 def section2(c):
@@ -327,7 +350,7 @@ def section2(c):
                      P(vm.retained_percent(w.dir, "sh")), N(vm.safe(vm.runout_p99, w)),
                      N(vm.safe(vm.attr, w, "runout_sh")), N(tstop), N(ke)))
         runs.append((label, w))
-        over.append((label, w, tp, od))
+        over.append((label, w, tp, od, o99))
     if not runs:
         return L + ["No run of dams_45P2 finished."]
     L += [table(["dam", "over the top: DEM", "DEM 99 % of it by (s)", "SH wall", "SH topography", "retained DEM",
@@ -338,17 +361,17 @@ def section2(c):
           "mass; the next column is when the DEM's had reached 99 % of its final value. Run-out: DEM the 99th "
           "percentile of the particles' s, SH the largest s of a wetted cell.", ""]
     th = THRESHOLDS["overflow"]
-    for label, _, _, od in over:
+    for label, w, _, od, o99 in over:
         expect = "stops the overflow" if label == "80 mm" else "does not stop it" if label == "20 mm" else None
         if expect is None or not math.isfinite(od):
             continue
         ok = (od < th) if label == "80 mm" else (od >= th)
         L.append(f"- {label}: the paper's DEM and experiment: the dam {expect}. This DEM: {P(od)} over the top "
-                 f"(threshold {th} %): **{word(ok)}**." + ("" if ok else OVERFLOW_CAUSE[label]))
-    L.append("")
+                 f"(threshold {th} %): **{word(ok)}**." + ("" if ok else overflow_cause(label, w, o99)))
+    L += sh_wall_heights(runs) + [""]
     figure(L, vf.deposits, runs, caption="deposits at the end (Fig. 9), DEM and SH (wall)")
-    figure(L, vf.overflow, [(lab, w, tp) for lab, w, tp, _ in over], caption="mass over the dam top")
-    low = [(w) for lab, w, _, _ in over if lab == "20 mm"]
+    figure(L, vf.overflow, [(lab, w, tp) for lab, w, tp, _, _ in over], caption="mass over the dam top")
+    low = [w for lab, w, _, _, _ in over if lab == "20 mm"]
     if low:
         L += froude_text(low[0], 0.66, "2_froude_20mm", "Fig. 11b, 20 mm dam", expect_subcritical=False)
         L += ["### Side view (Fig. 12b, 20 mm dam)", ""]

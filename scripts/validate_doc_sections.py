@@ -114,6 +114,7 @@ def section4(c):
     for label, tag, r, _ in main_cases(c):
         near, far = vm.safe(vm.breakdown_near_far, r, default=(math.nan, math.nan))
         a_far, a_dam = (vm.safe(lambda o=o: vm.profile_alpha(r, vm.station_index(r, o), 0.66)) for o in (-0.2, -0.01))
+        at_dam = vm.safe(lambda: vm.profile_speeds(r, vm.station_index(r, -0.01), 0.66), default=(0, math.nan, math.nan))
         rows.append((label, N(near), N(far), N(near / far if far > 0 else math.nan), N(a_far), N(a_dam)))
         ok = near > far + THRESHOLDS["near_far"]
         verdicts.append(f"- {label}: breakdown fraction near the dam {N(near)} against {N(far)} far from it "
@@ -121,7 +122,7 @@ def section4(c):
                         f"far + {THRESHOLDS['near_far']}): **{word(ok)}**"
                         + ("" if ok else "; likely cause: far from the dam the dilute front and the margins break "
                            "the assumptions as well, which the fraction counts alike") + ". "
-                        + profile_verdict(a_far, a_dam))
+                        + profile_verdict(a_far, a_dam, at_dam, r.get("compare", "min_speed", 0.05)))
         figure(figs, vf.breakdown, r, vm.safe(three_times, r, default=[0.0]), f"4_breakdown_{tag}",
                caption=f"{label}: breakdown bits at three times")
         figure(figs, vf.centreline, r, 0.66, f"4_centreline_{tag}", caption=f"{label}: alpha and Pi along y = 0")
@@ -132,10 +133,20 @@ def section4(c):
     return L + figs
 
 
-def profile_verdict(a_far, a_dam):
+def profile_verdict(a_far, a_dam, at_dam, min_speed):
     th = THRESHOLDS["alpha"]
+    layers, mean, top = at_dam
+    if math.isfinite(a_far) and not math.isfinite(a_dam) and layers >= 2 and top >= min_speed:
+        ok = abs(a_far - 1) <= th
+        return (f"Velocity over depth (paper Fig. 12: uniform away from the dam, not at it): alpha {N(a_far)} "
+                f"0.2 m upstream; 0.01 m in front of the dam face a dead zone under a moving top layer (mean "
+                f"speed {N(mean)} m/s, fastest layer {N(top)} m/s over {layers} layers; alpha undefined below "
+                f"a mean of {min_speed} m/s): not uniform there: **{word(ok)}**"
+                + ("" if ok else "; likely cause: 0.2 m upstream the flow is still the thin sheared sheet "
+                   "leaving the cap") + ".")
     if not (math.isfinite(a_far) and math.isfinite(a_dam)):
-        return "Velocity profile: a station column was empty or slow at 0.66 s, no verdict."
+        return ("Velocity profile: a station column was empty or at rest at 0.66 s "
+                f"(in front of the dam: {layers} layers, fastest {N(top)} m/s), no verdict.")
     ok = abs(a_far - 1) <= th < abs(a_dam - 1)
     cause = ""
     if not ok and abs(a_far - 1) > th:

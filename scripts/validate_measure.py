@@ -209,6 +209,18 @@ def profile_alpha(r, station, t):
     return float(np.sum(m * u[ok] ** 2) / (np.sum(m) * ub * ub))
 
 
+def profile_speeds(r, station, t):
+    """(layers with material, mass-weighted mean speed, fastest layer's speed) of a station's
+    velocity profile: tells a dead zone under a moving top layer (mean slow, top fast) from an
+    empty or resting column, where the shape factor is undefined."""
+    n, u, rho = profile(r, station, t)
+    ok = np.isfinite(u) & np.isfinite(rho) & (rho > 0)
+    if not ok.any():
+        return 0, NAN, NAN
+    m = rho[ok]
+    return int(ok.sum()), float(np.sum(m * u[ok]) / np.sum(m)), float(np.max(np.abs(u[ok])))
+
+
 def near_dam_l1(r, near=True):
     """Time mean of sum |dh| / sum max(h_dem, h_sh) over the wetted cells within
     compare.near_dam_distance of the dam footprint (near) or the other wetted cells (far)."""

@@ -5,7 +5,8 @@ add_test(NAME validate_paper_smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_smoke.py ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:chuteflow>)
 set_tests_properties(validate_paper_smoke PROPERTIES LABELS "validation" TIMEOUT 600 RUN_SERIAL TRUE)
-# The rule that freezes phi and delta, on hand-made grids (seconds).
+# The rule that freezes phi and delta, on hand-made grids (1-2 s: importing matplotlib is most
+# of it; the timeout is generous because on two loaded cores that import alone took a minute).
 add_test(NAME validate_calibration_choice
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_calibration.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(validate_calibration_choice PROPERTIES LABELS "validation" TIMEOUT 60)
+set_tests_properties(validate_calibration_choice PROPERTIES LABELS "validation" TIMEOUT 300)
