@@ -212,6 +212,20 @@ def cost_rows(c):
     return sorted(rows)
 
 
+def threads_text(r):
+    """How many DEM threads a run had, from its stored case (0: all the cores)."""
+    import os
+    import tomllib
+    try:
+        n = int(tomllib.loads(r.ds("dem").getncattr("case")).get("dem", {}).get("threads", 0))
+    except (AttributeError, KeyError, ValueError, tomllib.TOMLDecodeError):
+        return "its threads unknown"
+    cores = os.cpu_count() or 1
+    if n == 1:
+        return f"one DEM thread; its sweep ran {cores} such runs at once on the {cores} cores"
+    return f"{n if n > 0 else cores} DEM threads"
+
+
 def section6(c):
     L = ["## " + SECTIONS[5], ""]
     rows = cost_rows(c)
@@ -231,7 +245,7 @@ def section6(c):
                  f"({N(ps / wd)} particle-steps/s), {N(scaled)} h scaled to {PAPER_PARTICLES:,} particles: "
                  f"**{'faster' if scaled < PAPER_HOURS else 'slower'} than the paper by "
                  f"{N(max(scaled, 1e-9) / PAPER_HOURS if scaled > PAPER_HOURS else PAPER_HOURS / max(scaled, 1e-9))}"
-                 f" x** (the paper's machine: one core; here the cores the run had).")
+                 f" x** (the paper's machine: one core; this run: {threads_text(c.run(main[0][0]))}).")
     total = sum(r[8] for r in rows if math.isfinite(r[8]))
     L += ["", f"Sum of the DEM wall times over the campaign's runs (reused ones counted once): {total / 3600:.2f} h.",
           ""]
