@@ -254,8 +254,12 @@ def retained_cause(c, rd, ke, w=None):
         if math.isfinite(a) and math.isfinite(b):
             lead = ("the spin drag is what matters" if a > b + 1.0 else
                     "a stronger spin drag does not change it much either")
+            near = abs(a - 17.5) <= THRESHOLDS["retained"]
             why.append(f"{lead}: at the end of the lambda sweep (section 3) the dead zone holds {P(a)} with "
-                       f"lambda = 0.001 s (50 times the drag) against {P(b)} with 0.05 s")
+                       f"lambda = 0.001 s (50 times the drag) against {P(b)} with 0.05 s"
+                       + (" — within the 3 points of the experiment, so the dispersion parameter lambda, not "
+                          "the friction, is what a calibration of this DEM would have to move; the issue keeps "
+                          "lambda at the paper's 0.01 s, and so does this campaign" if near else ""))
     return ("; likely cause: " + "; ".join(why)) if why else ""
 
 

@@ -36,11 +36,14 @@ def verdict_stiffness(rows):
     spread = (max(ro) - min(ro)) / np.mean(ro)
     rspread = max(re) - min(re) if re else math.nan
     ok = spread <= THRESHOLDS["runout_change"] and rspread <= THRESHOLDS["retained_change"]
-    return (f"Paper: 500–10,000 N/m changes little. Here the run-out spreads by {100 * spread:.1f} % and the "
-            f"retained mass by {N(rspread)} points over k_n = {rows[0]['value']:g}–{rows[-1]['value']:g} N/m "
+    soft, stiff = rows[0], rows[-1]
+    cause = (f" Likely cause: a stiffer contact is shorter, so fewer grains touch at a time in the stream (grains "
+             f"with at most one contact: {N(soft['isolated'])} at {soft['value']:g} N/m, {N(stiff['isolated'])} "
+             f"at {stiff['value']:g} N/m); the more dispersed stream runs a little further.")
+    return (f"Paper: 500–10,000 N/m changes little. Here the run-out spreads by {100 * spread:.2f} % and the "
+            f"retained mass by {N(rspread)} points over k_n = {soft['value']:g}–{stiff['value']:g} N/m "
             f"(thresholds {100 * THRESHOLDS['runout_change']:.0f} %, {THRESHOLDS['retained_change']} points): "
-            f"**{word(ok)}**." + ("" if ok else " Likely cause: a softer contact lets more overlap and a longer "
-                                              "contact time, which changes the dissipation in the dense dead zone."))
+            f"**{word(ok)}**." + ("" if ok else cause))
 
 
 def verdict_pair(rows, low, high, what):
@@ -56,8 +59,10 @@ def verdict_pair(rows, low, high, what):
                 f"energy last exceeds 1 % of its peak at {N(b['tstop'])} s (n = 4) against {N(a['tstop'])} s "
                 f"(n = 0): **{word(earlier)}**; grains with at most one contact (strays at the borders) "
                 f"{N(b['isolated'])} against {N(a['isolated'])}: **{word(sharper)}**."
-                + ("" if earlier and sharper else " Likely cause: with 4-6 mm spheres most grains have 2-6 "
-                   "contacts, where 1/(1 + c^n) differs little between n = 0 and 4 once lambda is short."))
+                + ("" if earlier and sharper else " Likely cause: the end of the kinetic energy's tail is set by "
+                   "the last strays rolling out on the run-out floor with a single contact, and for c = 1 "
+                   "k_lambda = 1/(1 + 1^n) = 1/2 whatever n; n changes the drag only on grains with two or more "
+                   "contacts (the dense body, which holds more in front of the dam with n = 4)."))
     disp = a["isolated"] < b["isolated"]  # a: lambda 0.001 (sharp), b: 0.05 (dispersive)
     longer = b["runout"] > a["runout"]
     return (f"Paper (Fig. 7): lambda = 0.05 s is dispersive with a longer run-out, 0.001 s sharp with a shorter "
@@ -163,7 +168,7 @@ def section5(c):
          "(`sh.obstacle = \"wall\"`) and as a bump in the bed (`\"topography\"`). L1(h) = sum |h_DEM - h_SH| / "
          "sum max(h_DEM, h_SH) over the wetted cells, averaged over the records; near = within 0.1 m of the "
          "dam footprint.", ""]
-    rows, lines, figs = [], [], []
+    rows, lines, figs, dams = [], [], [], []
     for label, tag, w, tp in main_cases(c):
         if tp is None:
             continue
@@ -173,6 +178,8 @@ def section5(c):
         ow, ot = vm.safe(lambda: vm.overflow_sh(w)[0]), vm.safe(lambda: vm.overflow_sh(tp)[0])
         rows.append((label, N(nw), N(nt), N(fw), N(ft), P(vm.retained_percent(w.dir)),
                      P(vm.retained_percent(w.dir, "sh")), P(vm.retained_percent(tp.dir, "sh")), P(od), P(ow), P(ot)))
+        if label.startswith("45°"):
+            dams.append((od, ot))
         closer = "topography" if nt < nw else "wall"
         tie = abs(nw - nt) < THRESHOLDS["obstacle_l1"]
         how = "more than" if ot > od + 0.05 else "less than" if ot < od - 0.05 else "about as much as"
@@ -191,7 +198,22 @@ def section5(c):
         return L + ["No pair of wall and topography runs finished."]
     L += [table(["case", "L1 near, wall", "L1 near, topography", "L1 far, wall", "far, topography", "retained DEM",
                  "SH wall", "SH topography", "over the top DEM", "SH wall", "SH topography"], rows), ""] + lines + [""]
-    return L + figs
+    return L + topography_heights(dams) + figs
+
+
+def topography_heights(dams):
+    """Whether the bump's overflow follows the dam height as the DEM's does (45° P2 dams)."""
+    od = [a for a, b in dams if math.isfinite(a) and math.isfinite(b)]
+    ot = [b for a, b in dams if math.isfinite(a) and math.isfinite(b)]
+    if len(od) < 2:
+        return []
+    sd, st = max(od) - min(od), max(ot) - min(ot)
+    return [f"Over the 45° dams of 20–80 mm the DEM's overflow changes by {N(sd)} points, the bump's by {N(st)}: "
+            + ("the topography treatment hardly sees the dam's height; likely cause: a bump two cells thick "
+               "enters only through the source term g cos(zeta) d_s b on those two cells, a kick too brief to "
+               "stop a fast stream whatever its size; the wall treatment does not see the height at all "
+               "(section 2)."
+               if st < 0.25 * sd else "both follow the dam's height."), ""]
 
 
 def cost_rows(c):
