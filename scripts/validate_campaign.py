@@ -24,8 +24,8 @@ ACCEPT = 3.0  # points: the issue's acceptance for our DEM
 # stops by about 1.2 s (40 deg P1; docs/validation.md shows it) and the overflow over the top is
 # over when it does; only the slow creep of the dead zone goes on. Sensitivities: 3.0 s, the
 # time of the paper's sensitivity snapshots (Fig. 7). With these ends the campaign takes 1.44 h
-# on the two cores here (14 DEM runs, docs/validation.md); docs/validation.md checks for every run whether the DEM is at rest at
-# its end and says so where it is not.
+# on the two cores here (14 DEM runs); docs/validation.md checks for every run whether the DEM
+# is at rest at its end and says so where it is not.
 FULL = {"end_main": 8.2, "end_dams": 4.0, "end_sens": 3.0, "common": []}
 # Smoke (CI): 200 particles, 0.3 s, short settling, a coarse SH grid, two points per sweep.
 SMOKE = {"end_main": 0.3, "end_dams": 0.3, "end_sens": 0.3,
