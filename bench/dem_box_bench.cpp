@@ -3,12 +3,13 @@
 // plane at a mild slope between side walls, falling onto the plane and starting to flow.
 //
 //   bench_dem_box [threads = 0: all] [warm = 1500] [steps = 400] [big = 1000000] [big_steps = 100]
-//                 [big_warm = 0]
+//                 [big_warm = 0] [repeats = 3]
 //
 // For N = 5,000, 20,000 and 80,000: `warm` steps from the lattice (1500 steps = 0.047 s: it
 // collapses onto the plane and starts to slide), then `steps` timed steps; prints the time per
 // particle-step of each, their spread (max / min), and the mean contacts per particle at the
-// start and the end of the timed steps (the state each N is measured in). Then N = big (0: skip)
+// start and the end of the timed steps (the state each N is measured in). The three sizes run
+// in turn `repeats` times; the spread is of the best time of each size. Then N = big (0: skip)
 // for big_warm + big_steps steps and the peak memory per particle (getrusage ru_maxrss / N; the
 // process's peak, which the big run sets). Prints figures; asserts nothing.
 //
@@ -22,6 +23,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -188,23 +190,33 @@ int main(int argc, char** argv) {
   const long big = argc > 4 ? std::atol(argv[4]) : 1000000;
   const long big_steps = argc > 5 ? std::atol(argv[5]) : 100;
   const long big_warm = argc > 6 ? std::atol(argv[6]) : 0;  // > 0: the memory of a denser state
+  const long repeats = argc > 7 ? std::max(1L, std::atol(argv[7])) : 3;
   if (threads > 0) omp_set_num_threads(threads);
   const app::FullCase fc = app::load_case("", {});
   fmt::print("dense box on a {} degree plane between side walls, FCC lattice {} cells high, {} threads, dt {:.4g} s\n",
              inclination_deg, cells_high, omp_get_max_threads(), make_model(fc.base, fc.dem).dt);
-  double lo = 1e30, hi = 0;
-  for (const long n : {5000L, 20000L, 80000L}) {
-    const Box b = box_for(n, fc.base.material.diameter_max);
-    const Timing t = run_box(fc, n, warm, steps);
-    lo = std::min(lo, t.seconds_per_particle_step);
-    hi = std::max(hi, t.seconds_per_particle_step);
-    fmt::print(
-        "N = {:7d} ({:.3f} m square): {} + {} steps, {:.2f} s timed: {:.1f} ns per particle-step "
-        "({:.3g} particle-steps/s), contacts per particle {:.2f} -> {:.2f}; {}\n",
-        n, static_cast<double>(b.columns) * b.cell, warm, steps, t.wall, 1e9 * t.seconds_per_particle_step,
-        1.0 / t.seconds_per_particle_step, t.contacts_before, t.contacts_after, load_average());
-  }
-  fmt::print("spread of the time per particle-step (max / min): {:.3f} (acceptance: within 20 %, <= 1.20)\n", hi / lo);
+  // The three sizes in turn, `repeats` times: the VM's host changes the cores' speed by up to
+  // 1.7x from minute to minute, so one pass can time 5k on a fast minute and 80k on a slow
+  // one. The best of the repeats of each size is its cost without that interference.
+  constexpr std::array<long, 3> sizes = {5000L, 20000L, 80000L};
+  std::array<double, 3> best;
+  best.fill(1e30);
+  for (long rep = 1; rep <= repeats; ++rep)
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      const long n = sizes[k];
+      const Box b = box_for(n, fc.base.material.diameter_max);
+      const Timing t = run_box(fc, n, warm, steps);
+      best[k] = std::min(best[k], t.seconds_per_particle_step);
+      fmt::print(
+          "repeat {}: N = {:7d} ({:.3f} m square): {} + {} steps, {:.2f} s timed: {:.1f} ns per particle-step "
+          "({:.3g} particle-steps/s), contacts per particle {:.2f} -> {:.2f}; {}\n",
+          rep, n, static_cast<double>(b.columns) * b.cell, warm, steps, t.wall, 1e9 * t.seconds_per_particle_step,
+          1.0 / t.seconds_per_particle_step, t.contacts_before, t.contacts_after, load_average());
+    }
+  for (std::size_t k = 0; k < sizes.size(); ++k)
+    fmt::print("best of {}: N = {:7d}: {:.1f} ns per particle-step\n", repeats, sizes[k], 1e9 * best[k]);
+  fmt::print("spread of the best time per particle-step (max / min): {:.3f} (acceptance: within 20 %, <= 1.20)\n",
+             *std::max_element(best.begin(), best.end()) / *std::min_element(best.begin(), best.end()));
   if (big > 0) {
     const Timing t = run_box(fc, big, big_warm, big_steps);
     rusage u{};
