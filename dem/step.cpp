@@ -126,7 +126,8 @@ bool row_forces(System& s, std::size_t i) {
     ContactGeometry g{n, reach - dist, (vi - p.velocity_star[j]) - cross(ri * wi + p.radius[j] * p.omega_star[j], n),
                       p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
                       m.particle.law == Law::linear ? 0.0 : ri * p.radius[j] / reach};  // R* only for (P3)
-    if (!nl.touching[k]) {                                                              // a new contact: no spring yet
+    // A new contact: no spring yet.
+    if (!nl.touching[k]) {
       nl.touching[k] = 1;
       nl.spring[k] = V3{};
       g.first_step_fraction = first_step_fraction(g, m.dt);

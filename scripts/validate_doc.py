@@ -345,8 +345,8 @@ def section2(c):
     for name, values, w in c.sweep("dams_45P2"):
         label = f"{1e3 * float(values.get('dam.height', 'nan')):.0f} mm"
         tp = c.run("dams_45P2_topography", name)
-        od = vm.safe(lambda: vm.overflow_dem(w)[0])
-        o99 = vm.safe(lambda: vm.settled_by(*vm.overflow_dem(w)[1:]))
+        od, t_over, over_series = vm.safe(lambda: vm.overflow_dem(w), default=(float("nan"), None, None))
+        o99 = vm.safe(lambda: vm.settled_by(t_over, over_series)) if over_series is not None else float("nan")
         ow = vm.safe(lambda: vm.overflow_sh(w)[0])
         ot = vm.safe(lambda: vm.overflow_sh(tp)[0]) if tp else float("nan")
         ke, tstop, _ = vm.safe(vm.dem_rest, w, default=(float("nan"),) * 3)

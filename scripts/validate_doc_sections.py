@@ -1,6 +1,8 @@
 """Sections 3-6 of docs/validation.md (sensitivities, breakdown, obstacle treatments, cost);
 see validate_doc.py for the conventions (every number from a run's files, thresholds stated)."""
 import math
+import os
+import tomllib
 
 import numpy as np
 import validate_figures as vf
@@ -217,7 +219,6 @@ def topography_heights(dams):
 
 
 def cost_rows(c):
-    import os
     rows = []
     for root, dirs, files in os.walk(c.out):
         if "run_times.toml" not in files or "dem.nc" not in files:
@@ -236,8 +237,6 @@ def cost_rows(c):
 
 def threads_text(r):
     """How many DEM threads a run had, from its stored case (0: all the cores)."""
-    import os
-    import tomllib
     try:
         n = int(tomllib.loads(r.ds("dem").getncattr("case")).get("dem", {}).get("threads", 0))
     except (AttributeError, KeyError, ValueError, tomllib.TOMLDecodeError):

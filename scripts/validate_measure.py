@@ -3,6 +3,7 @@ compare.nc, run_times.toml; names in README "Output files" and docs/compare.md).
 
 Every function takes a report_common.Run (or a directory) and returns plain floats; NaN where
 the file or variable is missing, so a partial campaign still gives a document."""
+import functools
 import math
 import os
 
@@ -96,6 +97,7 @@ def dam(r):
             r.get("dam", "height", NAN))
 
 
+@functools.cache  # one pass over every particle path per run, read by three sections and a figure
 def overflow_dem(r):
     """Mass over the dam's top: particles whose path crosses the dam's mid-plane s = position +
     thickness / 2 with |y| <= width / 2 (there is no other way past that plane), % of the
