@@ -3,7 +3,7 @@
 // plane at a mild slope between side walls, falling onto the plane and starting to flow.
 //
 //   bench_dem_box [threads = 0: all] [warm = 1500] [steps = 400] [big = 1000000] [big_steps = 100]
-//                 [big_warm = 0] [repeats = 3]
+//                 [big_warm = 0] [repeats = 3] [sizes = 5000,20000,80000]
 //
 // For N = 5,000, 20,000 and 80,000: `warm` steps from the lattice (1500 steps = 0.047 s: it
 // collapses onto the plane and starts to slide), then `steps` timed steps; prints the time per
@@ -198,9 +198,21 @@ int main(int argc, char** argv) {
   // The three sizes in turn, `repeats` times: the VM's host changes the cores' speed by up to
   // 1.7x from minute to minute, so one pass can time 5k on a fast minute and 80k on a slow
   // one. The best of the repeats of each size is its cost without that interference.
-  constexpr std::array<long, 3> sizes = {5000L, 20000L, 80000L};
-  std::array<double, 3> best;
-  best.fill(1e30);
+  std::vector<long> sizes = {5000L, 20000L, 80000L};
+  if (argc > 8) {  // e.g. "80000": one size alone (to profile it)
+    sizes.clear();
+    for (const char* c = argv[8]; *c != '\0';) {
+      char* end = nullptr;
+      const long n = std::strtol(c, &end, 10);
+      if (end == c || n <= 0) {
+        fmt::print(stderr, "bench_dem_box: sizes must be positive integers separated by commas, got '{}'\n", argv[8]);
+        return 2;
+      }
+      sizes.push_back(n);
+      c = *end == ',' ? end + 1 : end;
+    }
+  }
+  std::vector<double> best(sizes.size(), 1e30);
   for (long rep = 1; rep <= repeats; ++rep)
     for (std::size_t k = 0; k < sizes.size(); ++k) {
       const long n = sizes[k];

@@ -24,7 +24,7 @@ std::size_t bucket_of(long long key, std::size_t mask) {
   return static_cast<std::size_t>(h >> (64 - std::popcount(mask))) & mask;
 }
 
-// Visit the candidates j > i of particle i in the 27 cells around it.
+// Visit the candidates j > i of particle i in the 27 cells around it (in no particular order).
 template <class F>
 void for_each_candidate(const Particles& p, const NeighbourList& nl, std::size_t mask, double inv_cell, std::size_t i,
                         F&& f) {
@@ -37,9 +37,11 @@ void for_each_candidate(const Particles& p, const NeighbourList& nl, std::size_t
       for (long long dz = -1; dz <= 1; ++dz) {
         const long long key = pack(cx + dx, cy + dy, cz + dz);
         const std::size_t b = bucket_of(key, mask);
-        for (int k = nl.bucket_start[b]; k < nl.bucket_start[b + 1]; ++k) {
+        // A bucket lists its particles in increasing index: walk down while j > i.
+        for (int k = nl.bucket_start[b + 1] - 1; k >= nl.bucket_start[b]; --k) {
           const int j = nl.bucket_particles[k];
-          if (static_cast<std::size_t>(j) > i && nl.cell[j] == key) f(j);
+          if (static_cast<std::size_t>(j) <= i) break;
+          if (nl.cell[j] == key) f(j);
         }
       }
 }
@@ -86,8 +88,9 @@ void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
       const V3 xi = p.position[i];
       const double ri = p.radius[i] + nl.skin;
       for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) {
-        const V3 d = xi - p.position[j];
-        const double reach = ri + p.radius[j];
+        const SphereXR& c = nl.sphere[static_cast<std::size_t>(j)];
+        const V3 d = xi - c.x;
+        const double reach = ri + c.r;
         if (dot(d, d) < reach * reach) rows.push_back(j);
       });
       std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row), rows.end());
@@ -181,6 +184,8 @@ const V3* find_spring(const ContactHistory& h, int a, int b, V3& out) {
 
 void build_neighbours(const Particles& p, NeighbourList& nl) {
   const std::size_t n = p.size();
+  nl.sphere.resize(n);
+  for (std::size_t i = 0; i < n; ++i) nl.sphere[i] = {p.position[i], p.radius[i]};
   ContactHistory history = nl.has_pending ? std::move(nl.pending) : contact_history(p, nl);
   nl.pending = ContactHistory{};
   nl.has_pending = false;

@@ -97,47 +97,75 @@ V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_
 }
 
 // The pairs of row i (each pair's force into its entry, summed for i) and the walls of i;
-// false on wall slot overflow. Writes only row i's entries and particle i.
+// false on wall slot overflow. Writes only row i's entries and particle i. The entries are
+// screened a block at a time by distance alone (no branch), then the contacts among them are
+// evaluated in the order of the row.
+template <Law law>
 bool row_forces(System& s, std::size_t i) {
   Particles& p = s.p;
   NeighbourList& nl = s.nl;
   const Model& m = s.model;
+  const int first = nl.start[i], last = nl.start[i + 1];
   if (!p.active[i]) {  // removed: its pairs are over
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) nl.touching[static_cast<std::size_t>(k)] = 0;
+    for (int k = first; k < last; ++k) nl.touching[static_cast<std::size_t>(k)] = 0;
     return true;
   }
-  const double ri = p.radius[i];
-  const V3 xi = p.position[i], vi = p.velocity_star[i], wi = p.omega_star[i];
-  V3 f = (p.mass[i]) * m.gravity, t{}, base{};
+  const SphereXR* sphere = nl.sphere.data();
+  const int* index = nl.index.data();
+  signed char* touching = nl.touching.data();
+  V3* pair_force = nl.pair_force.data();
+  const SphereXR a = sphere[i];
+  const StarMotion* star = p.star.data();
+  const double ri = a.r, mi = star[i].mass;
+  const V3 xi = a.x, vi = star[i].velocity, wi = star[i].omega;
+  V3 f = mi * m.gravity, t{}, base{};
   int contacts = 0;
   double load = 0.0;
-  for (int q = nl.start[i]; q < nl.start[i + 1]; ++q) {
-    const auto k = static_cast<std::size_t>(q);
-    const auto j = static_cast<std::size_t>(nl.index[k]);
-    const V3 d = xi - p.position[j];
-    const double reach = ri + p.radius[j];
-    const double dist2 = dot(d, d);
-    if (!p.active[j] || dist2 >= reach * reach) {
-      nl.touching[k] = 0;
-      continue;
+  constexpr int block = 64;
+  int hit[block];
+  signed char was[block];
+  for (int b = first; b < last; b += block) {
+    const int end = std::min(last, b + block);
+    int hits = 0;
+    for (int k = b; k < end; ++k) {
+      const SphereXR c = sphere[index[k]];
+      const V3 d = xi - c.x;
+      const double reach = ri + c.r;
+      const bool touch = dot(d, d) < reach * reach;
+      const signed char before = touching[k];
+      hit[hits] = k;
+      was[hits] = before;
+      hits += touch;
+      touching[k] = touch;
     }
-    const double dist = std::sqrt(dist2);
-    const V3 n = (1.0 / dist) * d;
-    ContactGeometry g{n, reach - dist, (vi - p.velocity_star[j]) - cross(ri * wi + p.radius[j] * p.omega_star[j], n),
-                      p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
-                      m.particle.law == Law::linear ? 0.0 : ri * p.radius[j] / reach};  // R* only for (P3)
-    // A new contact: no spring yet.
-    if (!nl.touching[k]) {
-      nl.touching[k] = 1;
-      nl.spring[k] = V3{};
-      g.first_step_fraction = first_step_fraction(g, m.dt);
+    for (int h = 0; h < hits; ++h) {
+      const auto k = static_cast<std::size_t>(hit[h]);
+      const auto j = static_cast<std::size_t>(index[k]);
+      if (!p.active[j]) {
+        touching[k] = 0;
+        continue;
+      }
+      const SphereXR c = sphere[j];
+      const V3 d = xi - c.x;
+      const double reach = ri + c.r;
+      const double dist = std::sqrt(dot(d, d));
+      const V3 n = (1.0 / dist) * d;
+      const StarMotion& b = star[j];
+      const double mj = b.mass;
+      ContactGeometry g{n, reach - dist, (vi - b.velocity) - cross(ri * wi + c.r * b.omega, n), mi * mj / (mi + mj),
+                        law == Law::linear ? 0.0 : ri * c.r / reach};  // R* only for (P3)
+      // A new contact: no spring yet.
+      if (!was[h]) {
+        nl.spring[k] = V3{};
+        g.first_step_fraction = first_step_fraction(g, m.dt);
+      }
+      const ContactForce cf = contact_force(g, m.particle, nl.spring[k], m.dt);
+      pair_force[k] = cf.force;
+      f += cf.force;
+      t += contact_torque(ri, n, cf.force);
+      ++contacts;
+      load += cf.normal;
     }
-    const ContactForce c = contact_force(g, m.particle, nl.spring[k], m.dt);
-    nl.pair_force[k] = c.force;
-    f += c.force;
-    t += contact_torque(ri, n, c.force);
-    ++contacts;
-    load += c.normal;
   }
   Slots slots{&p.wall_partner[i * max_wall_contacts], &p.wall_spring[i * max_wall_contacts], p.wall_used[i], {}};
   for_each_wall(s.walls, walls_to_check(nl, s.walls, i), xi, ri, [&](const WallTouch& w) {
@@ -195,15 +223,15 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
   Particles& p = s.p;
   const NeighbourList& nl = s.nl;
   if (!p.active[j]) return;
-  const double rj = p.radius[j];
-  const V3 xj = p.position[j];
+  const SphereXR b = nl.sphere[j];
+  const double rj = b.r;
   V3 f = p.force[j], t = p.torque[j];
   int contacts = p.contacts[j];
   double load = p.normal_load[j];
   for (int q = nl.reverse_start[j]; q < nl.reverse_start[j + 1]; ++q) {
     const auto k = static_cast<std::size_t>(nl.reverse_index[static_cast<std::size_t>(q)]);
     if (!nl.touching[k]) continue;
-    const V3 d = p.position[static_cast<std::size_t>(nl.reverse_partner[static_cast<std::size_t>(q)])] - xj;
+    const V3 d = nl.sphere[static_cast<std::size_t>(nl.reverse_partner[static_cast<std::size_t>(q)])].x - b.x;
     const V3 fk = nl.pair_force[k], nk = (1.0 / std::sqrt(dot(d, d))) * d;
     f -= fk;
     t += contact_torque(rj, -nk, -fk);
@@ -212,8 +240,8 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
   }
   const double alpha = s.model.local_damping;
   if (alpha > 0.0) {
-    f = local_damping(f, p.velocity_star[j], alpha);
-    t = local_damping(t, p.omega_star[j], alpha);
+    f = local_damping(f, p.star[j].velocity, alpha);
+    t = local_damping(t, p.star[j].omega, alpha);
   }
   p.force[j] = f;
   p.torque[j] = t;
@@ -225,12 +253,13 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
 // Pass B (rows) and pass C (reverse rows, and the final kick if `kick`).
 void evaluate_forces(System& s, const RollingTable* kick) {
   const std::size_t n = s.p.size();
+  const bool linear = s.model.particle.law == Law::linear;
   bool overflow = false;
 #pragma omp parallel if (n > 1024)
   {
 #pragma omp for schedule(dynamic, 256) reduction(|| : overflow)
     for (std::size_t i = 0; i < n; ++i)
-      if (!row_forces(s, i)) overflow = true;
+      if (!(linear ? row_forces<Law::linear>(s, i) : row_forces<Law::hertz_mindlin>(s, i))) overflow = true;
 #pragma omp for schedule(dynamic, 256)
     for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j, kick);
   }
@@ -240,14 +269,15 @@ void evaluate_forces(System& s, const RollingTable* kick) {
 }
 
 // Pass A of a step: first half kick, drift, the velocities at which the forces are evaluated
-// (see Particles::velocity_star), and whether a particle moved by more than half the skin.
+// (see StarMotion), and whether a particle moved by more than half the skin.
 struct Drift {
   double vmax2;  // largest squared speed (NaN if any is NaN)
   bool moved;
 };
-Drift kick_drift_star(Particles& p, const NeighbourList& nl, double dt) {
+Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
   const double h = 0.5 * dt;
   const std::size_t n = p.size();
+  nl.sphere.resize(n);
   const bool have_reference = nl.reference.size() == n;
   const double limit = 0.5 * nl.skin;
   double vmax2 = 0.0;
@@ -259,8 +289,8 @@ Drift kick_drift_star(Particles& p, const NeighbourList& nl, double dt) {
     p.velocity[i] += dv;
     p.omega[i] += dw;
     p.position[i] += dt * p.velocity[i];
-    p.velocity_star[i] = p.velocity[i] + dv;
-    p.omega_star[i] = p.omega[i] + dw;
+    nl.sphere[i] = {p.position[i], p.radius[i]};
+    p.star[i] = {p.velocity[i] + dv, p.omega[i] + dw, p.mass[i]};
     const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
     if (!(v2 == v2)) bad = true;
     vmax2 = std::max(vmax2, v2);
@@ -280,10 +310,12 @@ void compute_forces(System& s) {
   const std::size_t n = p.size();
   const double h = 0.5 * s.model.dt;
   if (s.nl.start.size() != n + 1) build_neighbours(s);
+  s.nl.sphere.resize(n);
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
-    p.velocity_star[i] = p.velocity[i] + (h * p.inv_mass[i]) * p.force[i];
-    p.omega_star[i] = p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i];
+    s.nl.sphere[i] = {p.position[i], p.radius[i]};
+    p.star[i] = {p.velocity[i] + (h * p.inv_mass[i]) * p.force[i], p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i],
+                 p.mass[i]};
   }
   evaluate_forces(s, nullptr);
 }

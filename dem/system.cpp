@@ -5,8 +5,8 @@
 namespace cf::dem {
 
 void Particles::resize(std::size_t n) {
-  for (auto* v : {&position, &velocity, &omega, &force, &torque, &base_force, &velocity_star, &omega_star})
-    v->resize(n);
+  for (auto* v : {&position, &velocity, &omega, &force, &torque, &base_force}) v->resize(n);
+  star.resize(n);
   for (auto* v : {&radius, &mass, &inv_mass, &inv_inertia, &normal_load}) v->resize(n);
   id.resize(n);
   active.resize(n, 1);

@@ -20,12 +20,18 @@ inline constexpr int max_wall_contacts = 3;
 inline constexpr int no_partner = INT_MIN;
 enum WallId : int { wall_surface = -1, wall_side_plus = -2, wall_side_minus = -3, wall_dam = -4, wall_cap = -5 };
 
+// Velocities at which the forces are evaluated: the half-step velocity of Verlet advanced by
+// the last force over half a step, v* = v(n+1/2) + dt/2 F(n)/m, so the dashpots see v(n+1)
+// to O(dt^2) (with v(n+1/2) the restitution of a strongly damped contact is off by 4 %); with
+// the mass beside them: all a pair needs of a touching partner in one 64-byte line.
+struct alignas(64) StarMotion {
+  V3 velocity, omega;
+  double mass;
+};
+
 struct Particles {
   std::vector<V3> position, velocity, omega, force, torque;
-  // Velocities at which the forces are evaluated: the half-step velocity of Verlet advanced by
-  // the last force over half a step, v* = v(n+1/2) + dt/2 F(n)/m, so the dashpots see v(n+1)
-  // to O(dt^2) (with v(n+1/2) the restitution of a strongly damped contact is off by 4 %).
-  std::vector<V3> velocity_star, omega_star;
+  std::vector<StarMotion> star;                             // v*, omega* and mass, refreshed by the drift
   std::vector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0 blocks rotation
   std::vector<int> id;
   std::vector<signed char> active;  // 0 once removed at the chute end
@@ -56,13 +62,22 @@ struct ContactHistory {
   std::size_t size() const { return partner.size(); }
 };
 
+// A particle's centre and radius side by side: what the pair loops read of each partner (one
+// 32-byte load instead of two arrays).
+struct alignas(32) SphereXR {
+  V3 x;
+  double r;
+};
+
 // Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
 // by j; the reverse rows list, for each j, the entries (i, j) in increasing i. Each pair's
 // force is evaluated once into its entry and summed by both particles in the order of these
 // rows, so the sums never depend on the thread count or on when the list was built. A rebuild
 // when a particle has moved (or grown), or the cap has lifted, by more than half the skin.
 struct NeighbourList {
-  double skin = 0.002;     // m
+  double skin = 0.002;  // m
+  // Centre and radius of every particle at this step (refreshed by the drift and at a build).
+  std::vector<SphereXR> sphere;
   std::vector<int> start;  // CSR, size + 1
   std::vector<int> index;
   // Per entry: 1 while in contact; the tangential spring (as seen from i); the force on i of
