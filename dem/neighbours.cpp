@@ -112,15 +112,15 @@ void build_reverse(NeighbourList& nl, std::size_t n) {
   nl.reverse_start.assign(n + 1, 0);
   for (const int j : nl.index) ++nl.reverse_start[static_cast<std::size_t>(j) + 1];
   for (std::size_t j = 0; j < n; ++j) nl.reverse_start[j + 1] += nl.reverse_start[j];
-  nl.reverse_index.resize(nl.index.size());
+  nl.reverse_slot.resize(nl.index.size());
   nl.reverse_partner.resize(nl.index.size());
+  nl.reverse_force.resize(nl.index.size());
   nl.count.assign(nl.reverse_start.begin(), nl.reverse_start.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const auto q =
-          static_cast<std::size_t>(nl.count[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])]++);
-      nl.reverse_index[q] = k;
-      nl.reverse_partner[q] = static_cast<int>(i);
+      const int q = nl.count[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])]++;
+      nl.reverse_slot[static_cast<std::size_t>(k)] = q;
+      nl.reverse_partner[static_cast<std::size_t>(q)] = static_cast<int>(i);
     }
 }
 
@@ -129,7 +129,7 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
   const std::size_t n = p.size(), m = nl.index.size();
   nl.touching.assign(m, 0);
   nl.spring.assign(m, V3{});
-  nl.pair_force.resize(m);
+  nl.reverse_touching.assign(m, 0);
   if (h.size() == 0) return;
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i)
@@ -137,6 +137,7 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
       V3 xi;
       if (find_spring(h, p.id[i], p.id[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])], xi)) {
         nl.touching[static_cast<std::size_t>(k)] = 1;
+        nl.reverse_touching[static_cast<std::size_t>(nl.reverse_slot[static_cast<std::size_t>(k)])] = 1;
         nl.spring[static_cast<std::size_t>(k)] = xi;
       }
     }

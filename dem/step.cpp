@@ -106,14 +106,16 @@ bool row_forces(System& s, std::size_t i) {
   NeighbourList& nl = s.nl;
   const Model& m = s.model;
   const int first = nl.start[i], last = nl.start[i + 1];
-  if (!p.active[i]) {  // removed: its pairs are over
-    for (int k = first; k < last; ++k) nl.touching[static_cast<std::size_t>(k)] = 0;
-    return true;
-  }
   const SphereXR* sphere = nl.sphere.data();
   const int* index = nl.index.data();
   signed char* touching = nl.touching.data();
-  V3* pair_force = nl.pair_force.data();
+  const int* reverse_slot = nl.reverse_slot.data();
+  signed char* reverse_touching = nl.reverse_touching.data();
+  V3* reverse_force = nl.reverse_force.data();
+  if (!p.active[i]) {  // removed: its pairs are over
+    for (int k = first; k < last; ++k) touching[k] = reverse_touching[reverse_slot[k]] = 0;
+    return true;
+  }
   const SphereXR a = sphere[i];
   const StarMotion* star = p.star.data();
   const double ri = a.r, mi = star[i].mass;
@@ -137,12 +139,13 @@ bool row_forces(System& s, std::size_t i) {
       was[hits] = before;
       hits += touch;
       touching[k] = touch;
+      if (touch != before) reverse_touching[reverse_slot[k]] = touch;  // began or ended (rare)
     }
     for (int h = 0; h < hits; ++h) {
       const auto k = static_cast<std::size_t>(hit[h]);
       const auto j = static_cast<std::size_t>(index[k]);
       if (!p.active[j]) {
-        touching[k] = 0;
+        touching[k] = reverse_touching[reverse_slot[k]] = 0;
         continue;
       }
       const SphereXR c = sphere[j];
@@ -160,7 +163,7 @@ bool row_forces(System& s, std::size_t i) {
         g.first_step_fraction = first_step_fraction(g, m.dt);
       }
       const ContactForce cf = contact_force(g, m.particle, nl.spring[k], m.dt);
-      pair_force[k] = cf.force;
+      reverse_force[reverse_slot[k]] = cf.force;
       f += cf.force;
       t += contact_torque(ri, n, cf.force);
       ++contacts;
@@ -229,10 +232,10 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
   int contacts = p.contacts[j];
   double load = p.normal_load[j];
   for (int q = nl.reverse_start[j]; q < nl.reverse_start[j + 1]; ++q) {
-    const auto k = static_cast<std::size_t>(nl.reverse_index[static_cast<std::size_t>(q)]);
-    if (!nl.touching[k]) continue;
-    const V3 d = nl.sphere[static_cast<std::size_t>(nl.reverse_partner[static_cast<std::size_t>(q)])].x - b.x;
-    const V3 fk = nl.pair_force[k], nk = (1.0 / std::sqrt(dot(d, d))) * d;
+    const auto place = static_cast<std::size_t>(q);
+    if (!nl.reverse_touching[place]) continue;
+    const V3 d = nl.sphere[static_cast<std::size_t>(nl.reverse_partner[place])].x - b.x;
+    const V3 fk = nl.reverse_force[place], nk = (1.0 / std::sqrt(dot(d, d))) * d;
     f -= fk;
     t += contact_torque(rj, -nk, -fk);
     ++contacts;

@@ -80,11 +80,16 @@ struct NeighbourList {
   std::vector<SphereXR> sphere;
   std::vector<int> start;  // CSR, size + 1
   std::vector<int> index;
-  // Per entry: 1 while in contact; the tangential spring (as seen from i); the force on i of
-  // the last evaluation (the normal is recomputed from the positions, bit for bit).
+  // Per entry: 1 while in contact; the tangential spring (as seen from i).
   std::vector<signed char> touching;
-  std::vector<V3> spring, pair_force;
-  std::vector<int> reverse_start, reverse_index, reverse_partner;  // entries k = (i, j) by j, and their i
+  std::vector<V3> spring;
+  // Reverse rows: for each j the entries k = (i, j) in increasing i. Entry k's place q there
+  // (reverse_slot[k]); per place the partner i, the entry's contact flag and, while in contact,
+  // the force on i of the last evaluation, written there by row i (the normal is recomputed
+  // from the centres, bit for bit): j's pass reads them as streams.
+  std::vector<int> reverse_start, reverse_slot, reverse_partner;
+  std::vector<signed char> reverse_touching;
+  std::vector<V3> reverse_force;
   // Walls within r + skin of each particle at the build (bits of wall_bit()); empty: all.
   std::vector<unsigned char> near_walls;
   std::vector<V3> reference;
