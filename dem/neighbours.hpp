@@ -11,12 +11,9 @@ namespace cf::dem {
 void build_neighbours(const Particles& p, NeighbourList& nl);
 // The pairs and the walls within r + skin of each particle.
 void build_neighbours(System& s);
-// True when some active particle moved (or grew) by more than half the skin since the build,
-// or the cap has lifted by more than that.
-bool neighbours_stale(const Particles& p, const NeighbourList& nl, const Walls& w);
-// The walls' part of that: other walls switched on, or the cap lifted by more than half the skin.
+// The walls' part of the rebuild test (the drift tests the displacements): other walls switched
+// on, or the cap lifted by more than half the skin.
 bool walls_stale(const NeighbourList& nl, const Walls& w);
-bool neighbours_stale(const Particles& p, const NeighbourList& nl);
 
 // The particle-particle contacts of the list (entries touching), by the pair's ids.
 ContactHistory contact_history(const Particles& p, const NeighbourList& nl);

@@ -96,10 +96,10 @@ V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_
   return {one(f.x, v.x), one(f.y, v.y), one(f.z, v.z)};
 }
 
-// The pairs of row i (each pair's force into its entry, summed for i) and the walls of i;
-// false on wall slot overflow. Writes only row i's entries and particle i. The entries are
-// screened a block at a time by distance alone (no branch), then the contacts among them are
-// evaluated in the order of the row.
+// The pairs of row i (each pair's force summed for i and written into j's reverse row) and the
+// walls of i; false on wall slot overflow. Writes only row i's entries, their reverse places
+// and particle i. The entries are screened a block at a time by distance alone (no branch),
+// then the contacts among them are evaluated in the order of the row.
 template <Law law>
 bool row_forces(System& s, std::size_t i) {
   Particles& p = s.p;
