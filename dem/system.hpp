@@ -71,9 +71,9 @@ struct alignas(32) SphereXR {
 
 // Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
 // by j; the reverse rows list, for each j, the entries (i, j) in increasing i. Each pair's
-// force is evaluated once into its entry and summed by both particles in the order of these
-// rows, so the sums never depend on the thread count or on when the list was built. A rebuild
-// when a particle has moved (or grown), or the cap has lifted, by more than half the skin.
+// force is evaluated once, by row i, and summed by both particles in the order of these rows,
+// so the sums never depend on the thread count or on when the list was built. A rebuild when a
+// particle has moved (or grown), or the cap has lifted, by more than half the skin.
 struct NeighbourList {
   double skin = 0.002;  // m
   // Centre and radius of every particle at this step (refreshed by the drift and at a build).
