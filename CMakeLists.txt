@@ -6,7 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(CHUTEFLOW_NATIVE "Optimise for the build machine (-march=native) instead of x86-64-v2" OFF)
+option(CHUTEFLOW_NATIVE "Optimise for the build machine (-march=native) instead of x86-64-v3 (or v2)" OFF)
 option(CHUTEFLOW_WERROR "Treat warnings as errors" ON)
 option(CHUTEFLOW_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(CHUTEFLOW_TESTS "Build the GoogleTest suite" ON)
@@ -18,14 +18,30 @@ endif()
 # Compiler options shared by every target of the project.
 add_library(chuteflow_options INTERFACE)
 target_compile_options(chuteflow_options INTERFACE -Wall -Wextra -Wpedantic)
+# sqrt need not set errno (nothing reads it): no call after each one. No contraction of a * b + c
+# into a fused multiply-add (x86-64-v3 has it): the results stay those of every other build, and
+# mirror images and swapped contact partners stay exact.
+target_compile_options(chuteflow_options INTERFACE -fno-math-errno -ffp-contract=off)
 if(CHUTEFLOW_WERROR)
   target_compile_options(chuteflow_options INTERFACE -Werror)
 endif()
-if(CMAKE_BUILD_TYPE STREQUAL "Release")
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   if(CHUTEFLOW_NATIVE)
     target_compile_options(chuteflow_options INTERFACE -march=native)
   else()
-    target_compile_options(chuteflow_options INTERFACE -march=x86-64-v2)
+    # x86-64-v3 (AVX2, FMA; CPUs since 2013-2015) when the build machine has it, else x86-64-v2:
+    # the binary is built where it runs (scripts/build). Cached; -DCHUTEFLOW_X86_64_V3=OFF forces v2.
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS -march=x86-64-v2)
+    check_cxx_source_runs(
+      "int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") && __builtin_cpu_supports(\"bmi2\") && __builtin_cpu_supports(\"f16c\") ? 0 : 1; }"
+      CHUTEFLOW_X86_64_V3)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(CHUTEFLOW_X86_64_V3)
+      target_compile_options(chuteflow_options INTERFACE -march=x86-64-v3)
+    else()
+      target_compile_options(chuteflow_options INTERFACE -march=x86-64-v2)
+    endif()
   endif()
 endif()
 if(CHUTEFLOW_SANITIZE)

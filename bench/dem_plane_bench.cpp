@@ -5,6 +5,7 @@
 //                                        a LAMMPS data file in the chute frame (s, y, n)) and
 //                                        write DIR/params.lmp, the LAMMPS parameters mapped from ours
 //   bench_dem_plane run DIR [steps = 2000] [threads = 0: all] [skin = dem.neighbour_skin, m]
+//                       [tile = 256: particles per tile of the row pass]
 //                                        run `steps` steps from DIR/settled.data; print the
 //                                        particle-steps per second, the centre-of-mass
 //                                        displacement in the chute frame and the peak memory
@@ -215,7 +216,7 @@ V3 centre_of_mass(const Particles& p) {
   return (1.0 / m) * c;
 }
 
-int run(const fs::path& dir, long steps, int threads, double skin) {
+int run(const fs::path& dir, long steps, int threads, double skin, long tile) {
   if (threads > 0) omp_set_num_threads(threads);
   const app::FullCase fc = app::load_case("", {});
   const Settled st = read_data(dir / "settled.data");
@@ -230,6 +231,7 @@ int run(const fs::path& dir, long steps, int threads, double skin) {
   s.model = make_model(fc.base, fc.dem);
   s.model.rolling = RollingModel::free;  // LAMMPS has no rolling constraint
   s.nl.skin = skin > 0 ? skin : fc.dem.neighbour_skin;
+  if (tile > 0) s.nl.tile = static_cast<std::size_t>(tile);
   s.walls.chute = &chute;
   s.walls.surface = true;
   s.walls.side_walls = false;
@@ -254,6 +256,13 @@ int run(const fs::path& dir, long steps, int threads, double skin) {
       "particle-steps/s, peak memory {:.1f} MB\n",
       n, steps, s.model.dt, omp_get_max_threads(), s.nl.skin, wall, rate, static_cast<double>(u.ru_maxrss) / 1024.0);
   fmt::print("chuteflow: centre of mass moved ds = {:.6e} m, dy = {:.6e} m, dn = {:.6e} m\n", d[0], d[1], d[2]);
+  fmt::print(
+      "chuteflow: {} neighbour builds, {:.2f} listed pairs per particle, {:.1f} % of them beyond the row's tile of "
+      "{}\n",
+      s.nl.builds, static_cast<double>(s.nl.index.size()) / static_cast<double>(n),
+      100.0 * static_cast<double>(s.nl.reverse_partner.size()) /
+          static_cast<double>(std::max<std::size_t>(s.nl.index.size(), 1)),
+      s.nl.tile);
   // One line for the script.
   fmt::print("RESULT rate {:.6e} wall {:.6f} ds {:.9e} dy {:.9e} dn {:.9e} maxrss_kb {} particles {}\n", rate, wall,
              d[0], d[1], d[2], u.ru_maxrss, n);
@@ -269,8 +278,8 @@ int main(int argc, char** argv) {
     if (mode == "prepare" && argc == 3) return prepare(argv[2]);
     if (mode == "run" && argc >= 3)
       return run(argv[2], argc > 3 ? std::atol(argv[3]) : 2000, argc > 4 ? std::atoi(argv[4]) : 0,
-                 argc > 5 ? std::atof(argv[5]) : 0.0);
-    fmt::print(stderr, "usage: bench_dem_plane prepare DIR | run DIR [steps] [threads] [skin_m]\n");
+                 argc > 5 ? std::atof(argv[5]) : 0.0, argc > 6 ? std::atol(argv[6]) : 0);
+    fmt::print(stderr, "usage: bench_dem_plane prepare DIR | run DIR [steps] [threads] [skin_m] [tile]\n");
     return 2;
   } catch (const InputError& e) {
     fmt::print(stderr, "bench_dem_plane: {}\n", e.what());

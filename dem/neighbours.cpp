@@ -107,18 +107,27 @@ void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
   }
 }
 
-// Entries k = (i, j) listed under j, in increasing k (so increasing i).
+// Entries k = (i, j) with j beyond i's tile, listed under j in increasing k (so increasing i).
 void build_reverse(NeighbourList& nl, std::size_t n) {
+  const std::size_t tile = std::max<std::size_t>(nl.tile, 1);
+  auto tile_end = [&](std::size_t i) { return (i / tile + 1) * tile; };
   nl.reverse_start.assign(n + 1, 0);
-  for (const int j : nl.index) ++nl.reverse_start[static_cast<std::size_t>(j) + 1];
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)]);
+      if (j >= tile_end(i)) ++nl.reverse_start[j + 1];
+    }
   for (std::size_t j = 0; j < n; ++j) nl.reverse_start[j + 1] += nl.reverse_start[j];
-  nl.reverse_slot.resize(nl.index.size());
-  nl.reverse_partner.resize(nl.index.size());
-  nl.reverse_force.resize(nl.index.size());
+  const auto places = static_cast<std::size_t>(nl.reverse_start[n]);
+  nl.reverse_slot.assign(nl.index.size(), -1);
+  nl.reverse_partner.resize(places);
+  nl.reverse_force.resize(places);
   nl.count.assign(nl.reverse_start.begin(), nl.reverse_start.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const int q = nl.count[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])]++;
+      const auto j = static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)]);
+      if (j < tile_end(i)) continue;
+      const int q = nl.count[j]++;
       nl.reverse_slot[static_cast<std::size_t>(k)] = q;
       nl.reverse_partner[static_cast<std::size_t>(q)] = static_cast<int>(i);
     }
@@ -129,7 +138,7 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
   const std::size_t n = p.size(), m = nl.index.size();
   nl.touching.assign(m, 0);
   nl.spring.assign(m, V3{});
-  nl.reverse_touching.assign(m, 0);
+  nl.reverse_touching.assign(nl.reverse_partner.size(), 0);
   if (h.size() == 0) return;
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i)
@@ -137,7 +146,8 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
       V3 xi;
       if (find_spring(h, p.id[i], p.id[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])], xi)) {
         nl.touching[static_cast<std::size_t>(k)] = 1;
-        nl.reverse_touching[static_cast<std::size_t>(nl.reverse_slot[static_cast<std::size_t>(k)])] = 1;
+        const int q = nl.reverse_slot[static_cast<std::size_t>(k)];
+        if (q >= 0) nl.reverse_touching[static_cast<std::size_t>(q)] = 1;
         nl.spring[static_cast<std::size_t>(k)] = xi;
       }
     }

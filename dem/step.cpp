@@ -96,12 +96,14 @@ V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_
   return {one(f.x, v.x), one(f.y, v.y), one(f.z, v.z)};
 }
 
-// The pairs of row i (each pair's force summed for i and written into j's reverse row) and the
-// walls of i; false on wall slot overflow. Writes only row i's entries, their reverse places
-// and particle i. The entries are screened a block at a time by distance alone (no branch),
-// then the contacts among them are evaluated in the order of the row.
+// The pairs of row i and the walls of i, added to what i's tile has summed for i so far; each
+// pair's force is summed for i and, with the opposite sign and its torque at j's contact point,
+// for j if j < tile_end, else written into j's reverse row. False on wall slot overflow. Writes
+// only row i's entries, their reverse places and the particles of i's tile. The entries are
+// screened a block at a time by distance alone (no branch), then the contacts among them are
+// evaluated in the order of the row.
 template <Law law>
-bool row_forces(System& s, std::size_t i) {
+bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
   Particles& p = s.p;
   NeighbourList& nl = s.nl;
   const Model& m = s.model;
@@ -113,16 +115,19 @@ bool row_forces(System& s, std::size_t i) {
   signed char* reverse_touching = nl.reverse_touching.data();
   V3* reverse_force = nl.reverse_force.data();
   if (!p.active[i]) {  // removed: its pairs are over
-    for (int k = first; k < last; ++k) touching[k] = reverse_touching[reverse_slot[k]] = 0;
+    for (int k = first; k < last; ++k) {
+      touching[k] = 0;
+      if (reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = 0;
+    }
     return true;
   }
   const SphereXR a = sphere[i];
   const StarMotion* star = p.star.data();
   const double ri = a.r, mi = star[i].mass;
   const V3 xi = a.x, vi = star[i].velocity, wi = star[i].omega;
-  V3 f = mi * m.gravity, t{}, base{};
-  int contacts = 0;
-  double load = 0.0;
+  V3 f = p.force[i] + mi * m.gravity, t = p.torque[i], base{};
+  int contacts = p.contacts[i];
+  double load = p.normal_load[i];
   constexpr int block = 64;
   int hit[block];
   signed char was[block];
@@ -139,13 +144,14 @@ bool row_forces(System& s, std::size_t i) {
       was[hits] = before;
       hits += touch;
       touching[k] = touch;
-      if (touch != before) reverse_touching[reverse_slot[k]] = touch;  // began or ended (rare)
+      if (touch != before && reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = touch;  // began or ended
     }
     for (int h = 0; h < hits; ++h) {
       const auto k = static_cast<std::size_t>(hit[h]);
       const auto j = static_cast<std::size_t>(index[k]);
       if (!p.active[j]) {
-        touching[k] = reverse_touching[reverse_slot[k]] = 0;
+        touching[k] = 0;
+        if (reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = 0;
         continue;
       }
       const SphereXR c = sphere[j];
@@ -163,7 +169,14 @@ bool row_forces(System& s, std::size_t i) {
         g.first_step_fraction = first_step_fraction(g, m.dt);
       }
       const ContactForce cf = contact_force(g, m.particle, nl.spring[k], m.dt);
-      reverse_force[reverse_slot[k]] = cf.force;
+      if (j < tile_end) {  // j's share now: -F and the torque of -F at its contact point
+        p.force[j] -= cf.force;
+        p.torque[j] += contact_torque(c.r, -n, -cf.force);
+        ++p.contacts[j];
+        p.normal_load[j] += dot(cf.force, n);
+      } else {
+        reverse_force[reverse_slot[k]] = cf.force;
+      }
       f += cf.force;
       t += contact_torque(ri, n, cf.force);
       ++contacts;
@@ -253,16 +266,35 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
   if (kick) final_kick(p, j, s.model, *kick);
 }
 
-// Pass B (rows) and pass C (reverse rows, and the final kick if `kick`).
+// The rows of one tile [first, end), from zero.
+template <Law law>
+bool tile_forces(System& s, std::size_t first, std::size_t end) {
+  Particles& p = s.p;
+  for (std::size_t i = first; i < end; ++i) {
+    p.force[i] = p.torque[i] = V3{};
+    p.contacts[i] = 0;
+    p.normal_load[i] = 0.0;
+  }
+  bool ok = true;
+  for (std::size_t i = first; i < end; ++i) ok &= row_forces<law>(s, i, end);
+  return ok;
+}
+
+// Pass B (rows, a tile per thread at a time) and pass C (reverse rows, and the final kick if
+// `kick`).
 void evaluate_forces(System& s, const RollingTable* kick) {
   const std::size_t n = s.p.size();
+  const std::size_t tile = std::max<std::size_t>(s.nl.tile, 1), tiles = (n + tile - 1) / tile;
   const bool linear = s.model.particle.law == Law::linear;
   bool overflow = false;
 #pragma omp parallel if (n > 1024)
   {
-#pragma omp for schedule(dynamic, 256) reduction(|| : overflow)
-    for (std::size_t i = 0; i < n; ++i)
-      if (!(linear ? row_forces<Law::linear>(s, i) : row_forces<Law::hertz_mindlin>(s, i))) overflow = true;
+#pragma omp for schedule(dynamic, 1) reduction(|| : overflow)
+    for (std::size_t b = 0; b < tiles; ++b) {
+      const std::size_t first = b * tile, end = std::min(n, first + tile);
+      if (!(linear ? tile_forces<Law::linear>(s, first, end) : tile_forces<Law::hertz_mindlin>(s, first, end)))
+        overflow = true;
+    }
 #pragma omp for schedule(dynamic, 256)
     for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j, kick);
   }

@@ -70,10 +70,13 @@ struct alignas(32) SphereXR {
 };
 
 // Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
-// by j; the reverse rows list, for each j, the entries (i, j) in increasing i. Each pair's
-// force is evaluated once, by row i, and summed by both particles in the order of these rows,
-// so the sums never depend on the thread count or on when the list was built. A rebuild when a
-// particle has moved (or grown), or the cap has lifted, by more than half the skin.
+// by j. The rows are evaluated a tile at a time (`tile` consecutive particles, one thread per
+// tile); each pair's force is evaluated once, by row i. A partner j in i's tile takes its share
+// at once; for a partner beyond the tile (a suffix of the row) the force is written into j's
+// reverse row, which lists those entries (i, j) in increasing i and is summed after all tiles.
+// The order of every sum is fixed by the rows and the tiles, so it never depends on the thread
+// count or on when the list was built. A rebuild when a particle has moved (or grown), or the
+// cap has lifted, by more than half the skin.
 struct NeighbourList {
   double skin = 0.002;  // m
   // Centre and radius of every particle at this step (refreshed by the drift and at a build).
@@ -83,10 +86,12 @@ struct NeighbourList {
   // Per entry: 1 while in contact; the tangential spring (as seen from i).
   std::vector<signed char> touching;
   std::vector<V3> spring;
-  // Reverse rows: for each j the entries k = (i, j) in increasing i. Entry k's place q there
-  // (reverse_slot[k]); per place the partner i, the entry's contact flag and, while in contact,
-  // the force on i of the last evaluation, written there by row i (the normal is recomputed
-  // from the centres, bit for bit): j's pass reads them as streams.
+  // Particles per tile of the row pass: j < (i / tile + 1) tile is summed by the row itself.
+  std::size_t tile = 256;
+  // Reverse rows: for each j the entries k = (i, j) from other tiles in increasing i. Entry k's
+  // place q there (reverse_slot[k], -1 within the tile); per place the partner i, the entry's
+  // contact flag and, while in contact, the force on i of the last evaluation, written there by
+  // row i (the normal is recomputed from the centres): j's pass reads them as streams.
   std::vector<int> reverse_start, reverse_slot, reverse_partner;
   std::vector<signed char> reverse_touching;
   std::vector<V3> reverse_force;
