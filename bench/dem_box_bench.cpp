@@ -3,7 +3,7 @@
 // plane at a mild slope between side walls, falling onto the plane and starting to flow.
 //
 //   bench_dem_box [threads = 0: all] [warm = 1500] [steps = 400] [big = 1000000] [big_steps = 100]
-//                 [big_warm = 0] [repeats = 3] [sizes = 5000,20000,80000]
+//                 [big_warm = 0] [repeats = 3] [sizes = 5000,20000,80000] [tile = 0: by N]
 //
 // For N = 5,000, 20,000 and 80,000 (or `sizes`, comma-separated): `warm` steps from the
 // lattice (1500 steps = 0.047 s: it collapses onto the plane and starts to slide), then `steps`
@@ -148,7 +148,7 @@ struct Timing {
 };
 
 // The box of n spheres on its own plane: `warm` steps, then `steps` timed ones.
-Timing run_box(const app::FullCase& fc, long n, long warm, long steps) {
+Timing run_box(const app::FullCase& fc, long n, long warm, long steps, long tile) {
   const Box b = box_for(n, fc.base.material.diameter_max);
   ChuteParams plane = fc.base.chute;
   plane.shape = ChuteShape::plane;
@@ -162,6 +162,7 @@ Timing run_box(const app::FullCase& fc, long n, long warm, long steps) {
   System s;
   s.model = make_model(fc.base, fc.dem);
   s.nl.skin = fc.dem.neighbour_skin;
+  if (tile > 0) s.nl.tile = static_cast<std::size_t>(tile);  // particles per tile of the row pass
   s.walls.chute = &chute;
   s.walls.surface = true;
   s.walls.side_walls = true;
@@ -190,6 +191,7 @@ int main(int argc, char** argv) {
   const long big_steps = argc > 5 ? std::atol(argv[5]) : 100;
   const long big_warm = argc > 6 ? std::atol(argv[6]) : 0;  // > 0: the memory of a denser state
   const long repeats = argc > 7 ? std::max(1L, std::atol(argv[7])) : 3;
+  const long tile = argc > 9 ? std::atol(argv[9]) : 0;
   if (threads > 0) omp_set_num_threads(threads);
   const app::FullCase fc = app::load_case("", {});
   fmt::print("dense box on a {} degree plane between side walls, FCC lattice {} cells high, {} threads, dt {:.4g} s\n",
@@ -216,7 +218,7 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < sizes.size(); ++k) {
       const long n = sizes[k];
       const Box b = box_for(n, fc.base.material.diameter_max);
-      const Timing t = run_box(fc, n, warm, steps);
+      const Timing t = run_box(fc, n, warm, steps, tile);
       best[k] = std::min(best[k], t.seconds_per_particle_step);
       fmt::print(
           "repeat {}: N = {:7d} ({:.3f} m square): {} + {} steps, {:.2f} s timed: {:.1f} ns per particle-step "
@@ -229,7 +231,7 @@ int main(int argc, char** argv) {
   fmt::print("spread of the best time per particle-step (max / min): {:.3f} (acceptance: within 20 %, <= 1.20)\n",
              *std::max_element(best.begin(), best.end()) / *std::min_element(best.begin(), best.end()));
   if (big > 0) {
-    const Timing t = run_box(fc, big, big_warm, big_steps);
+    const Timing t = run_box(fc, big, big_warm, big_steps, tile);
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     fmt::print(

@@ -5,7 +5,7 @@
 //                                        a LAMMPS data file in the chute frame (s, y, n)) and
 //                                        write DIR/params.lmp, the LAMMPS parameters mapped from ours
 //   bench_dem_plane run DIR [steps = 2000] [threads = 0: all] [skin = dem.neighbour_skin, m]
-//                       [tile = 256: particles per tile of the row pass]
+//                       [tile = 0: by the particle count; particles per tile of the row pass]
 //                                        run `steps` steps from DIR/settled.data; print the
 //                                        particle-steps per second, the centre-of-mass
 //                                        displacement in the chute frame and the peak memory
@@ -262,7 +262,7 @@ int run(const fs::path& dir, long steps, int threads, double skin, long tile) {
       s.nl.builds, static_cast<double>(s.nl.index.size()) / static_cast<double>(n),
       100.0 * static_cast<double>(s.nl.reverse_partner.size()) /
           static_cast<double>(std::max<std::size_t>(s.nl.index.size(), 1)),
-      s.nl.tile);
+      tile_size(s.nl, s.p.size()));
   // One line for the script.
   fmt::print("RESULT rate {:.6e} wall {:.6f} ds {:.9e} dy {:.9e} dn {:.9e} maxrss_kb {} particles {}\n", rate, wall,
              d[0], d[1], d[2], u.ru_maxrss, n);

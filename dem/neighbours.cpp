@@ -1,7 +1,5 @@
 #include "dem/neighbours.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -66,50 +64,54 @@ void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
     if (p.active[i]) nl.bucket_particles[nl.count[bucket_of(nl.cell[i], mask)]++] = static_cast<int>(i);
 }
 
-// The rows in one pass: each thread lists the rows of a contiguous block of particles into its
-// own buffer, sorted by j; the buffers are then joined in block order.
+// The rows in one pass: the particles in blocks of 1024 taken by the threads as they come (the
+// two cores of a VM may differ in speed), each block's rows listed into its own buffer, sorted
+// by j; the buffers are then joined in block order.
 void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t mask) {
   const std::size_t n = p.size();
+  constexpr std::size_t block = 1024;
+  const std::size_t blocks = (n + block - 1) / block;
   nl.count.assign(n, 0);
   nl.start.assign(n + 1, 0);
-  const int threads = n > 1024 ? omp_get_max_threads() : 1;
-  std::vector<std::vector<int>> part(static_cast<std::size_t>(threads));
-  std::vector<std::size_t> first(static_cast<std::size_t>(threads) + 1, 0);
-#pragma omp parallel num_threads(threads)
+  nl.row_blocks.resize(std::max(nl.row_blocks.size(), blocks));
+  std::vector<std::size_t> first(blocks + 1, 0);
+#pragma omp parallel if (n > 1024)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    std::vector<int>& rows = part[t];
-    rows.reserve(8 * (hi - lo));
-    for (std::size_t i = lo; i < hi; ++i) {
-      if (!p.active[i]) continue;
-      const std::size_t row = rows.size();
-      const V3 xi = p.position[i];
-      const double ri = p.radius[i] + nl.skin;
-      for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) {
-        const SphereXR& c = nl.sphere[static_cast<std::size_t>(j)];
-        const V3 d = xi - c.x;
-        const double reach = ri + c.r;
-        if (dot(d, d) < reach * reach) rows.push_back(j);
-      });
-      std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row), rows.end());
-      nl.count[i] = static_cast<int>(rows.size() - row);
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      std::vector<int>& rows = nl.row_blocks[b];
+      rows.clear();
+      for (std::size_t i = b * block, end = std::min(n, i + block); i < end; ++i) {
+        if (!p.active[i]) continue;
+        const std::size_t row = rows.size();
+        const V3 xi = p.position[i];
+        const double ri = p.radius[i] + nl.skin;
+        for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) {
+          const SphereXR& c = nl.sphere[static_cast<std::size_t>(j)];
+          const V3 d = xi - c.x;
+          const double reach = ri + c.r;
+          if (dot(d, d) < reach * reach) rows.push_back(j);
+        });
+        std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row), rows.end());
+        nl.count[i] = static_cast<int>(rows.size() - row);
+      }
     }
-#pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t q = 0; q < nt; ++q) first[q + 1] = first[q] + part[q].size();
+      for (std::size_t b = 0; b < blocks; ++b) first[b + 1] = first[b] + nl.row_blocks[b].size();
       for (std::size_t i = 0; i < n; ++i) nl.start[i + 1] = nl.start[i] + nl.count[i];
-      nl.index.resize(first[nt]);
+      nl.index.resize(first[blocks]);
     }
-    std::copy(rows.begin(), rows.end(), nl.index.begin() + static_cast<std::ptrdiff_t>(first[t]));
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t b = 0; b < blocks; ++b)
+      std::copy(nl.row_blocks[b].begin(), nl.row_blocks[b].end(),
+                nl.index.begin() + static_cast<std::ptrdiff_t>(first[b]));
   }
 }
 
 // Entries k = (i, j) with j beyond i's tile, listed under j in increasing k (so increasing i).
 void build_reverse(NeighbourList& nl, std::size_t n) {
-  const std::size_t tile = std::max<std::size_t>(nl.tile, 1);
+  const std::size_t tile = tile_size(nl, n);
   auto tile_end = [&](std::size_t i) { return (i / tile + 1) * tile; };
   nl.reverse_start.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
@@ -140,7 +142,7 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
   nl.spring.assign(m, V3{});
   nl.reverse_touching.assign(nl.reverse_partner.size(), 0);
   if (h.size() == 0) return;
-#pragma omp parallel for schedule(static) if (n > 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i)
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       V3 xi;
@@ -224,7 +226,7 @@ void build_neighbours(System& s) {
   const std::size_t n = p.size();
   const double skin = s.nl.skin;
   s.nl.near_walls.assign(n, 0);
-#pragma omp parallel for schedule(static) if (n > 1024)
+#pragma omp parallel for schedule(dynamic, 1024) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.active[i]) continue;
     const Vec3 x = to_vec3(p.position[i]);

@@ -284,7 +284,7 @@ bool tile_forces(System& s, std::size_t first, std::size_t end) {
 // `kick`).
 void evaluate_forces(System& s, const RollingTable* kick) {
   const std::size_t n = s.p.size();
-  const std::size_t tile = std::max<std::size_t>(s.nl.tile, 1), tiles = (n + tile - 1) / tile;
+  const std::size_t tile = tile_size(s.nl, n), tiles = (n + tile - 1) / tile;
   const bool linear = s.model.particle.law == Law::linear;
   bool overflow = false;
 #pragma omp parallel if (n > 1024)
@@ -317,7 +317,8 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
   const double limit = 0.5 * nl.skin;
   double vmax2 = 0.0;
   bool bad = false, moved = !have_reference;
-#pragma omp parallel for schedule(static) reduction(max : vmax2) reduction(|| : bad, moved) if (n > 1024)
+// Dynamic chunks: the two cores of a VM may differ in speed.
+#pragma omp parallel for schedule(dynamic, 1024) reduction(max : vmax2) reduction(|| : bad, moved) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.active[i]) continue;
     const V3 dv = (h * p.inv_mass[i]) * p.force[i], dw = (h * p.inv_inertia[i]) * p.torque[i];

@@ -3,6 +3,7 @@
 // particle-particle contact history (one entry per pair, moved to the new list by the pair's
 // ids at a rebuild), the wall contact history in flat per-particle slots keyed by wall id, the
 // walls and the model parameters. Kernels are free functions over these (dem/step.hpp).
+#include <algorithm>
 #include <climits>
 #include <cstddef>
 #include <vector>
@@ -86,8 +87,9 @@ struct NeighbourList {
   // Per entry: 1 while in contact; the tangential spring (as seen from i).
   std::vector<signed char> touching;
   std::vector<V3> spring;
-  // Particles per tile of the row pass: j < (i / tile + 1) tile is summed by the row itself.
-  std::size_t tile = 256;
+  // Particles per tile of the row pass (0: by the particle count, tile_size()); a pair (i, j)
+  // with j < (i / tile + 1) tile is summed by the row itself.
+  std::size_t tile = 0;
   // Reverse rows: for each j the entries k = (i, j) from other tiles in increasing i. Entry k's
   // place q there (reverse_slot[k], -1 within the tile); per place the partner i, the entry's
   // contact flag and, while in contact, the force on i of the last evaluation, written there by
@@ -113,7 +115,16 @@ struct NeighbourList {
   std::vector<long long> cell;
   std::vector<int> bucket_start, bucket_particles;
   std::vector<int> count;
+  std::vector<std::vector<int>> row_blocks;  // the rows of each block of the build
 };
+
+// The tile of the row pass for n particles: nl.tile if set, else n / 32 within [256, 1024] (16
+// tiles or more to share among the threads from 8,192 particles up; for large N, larger tiles
+// and fewer pairs across them: 29 % of the pairs at 256, 18 % at 1024 in the plane benchmark).
+// Never the thread count: the order of the sums depends on the tiles.
+inline std::size_t tile_size(const NeighbourList& nl, std::size_t n) {
+  return nl.tile > 0 ? nl.tile : std::clamp<std::size_t>(n / 32, 256, 1024);
+}
 
 // The walls, all from the shared Chute.
 struct Walls {
