@@ -268,5 +268,38 @@ TEST(Sort, ForcesAndHistoryDoNotDependOnTheParticleOrder) {
     }
 }
 
+TEST(Tiles, ForcesDoNotDependOnTheTileSize) {
+  const Chute chute = plane_chute(40.0, false, 0.05);
+  Model m = linear_model(0.75, 0.5);
+  m.rolling = RollingModel::constraint;
+  System a = bouncing_cap(chute, m, 1500);
+  a.nl.sort_interval = 0;
+  for (int k = 0; k < 4000; ++k) step(a);  // a heap in the cap: contacts with springs
+  // Tile 1: every pair goes through the reverse rows; one tile: none does.
+  System b = a, c = a;
+  b.nl.tile = 1;
+  c.nl.tile = a.p.size();
+  for (System* s : {&a, &b, &c}) {
+    build_neighbours(*s);
+    compute_forces(*s);
+  }
+  ASSERT_EQ(b.nl.reverse_partner.size(), b.nl.index.size());
+  ASSERT_EQ(c.nl.reverse_partner.size(), 0u);
+  ASSERT_GT(a.nl.reverse_partner.size(), 0u);  // the default tile: some pairs each way
+  ASSERT_LT(a.nl.reverse_partner.size(), a.nl.index.size());
+  double scale = 0.0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) scale = std::max(scale, norm(a.p.force[i]));
+  // The same forces summed in another order: round-off of a few terms, 1e-12 of the largest.
+  long contacts = 0;
+  for (const System* s : {&b, &c})
+    for (std::size_t i = 0; i < a.p.size(); ++i) {
+      ASSERT_LT(norm(a.p.force[i] - s->p.force[i]), 1e-12 * scale) << "particle " << i;
+      ASSERT_LT(norm(a.p.torque[i] - s->p.torque[i]), 1e-12 * scale * 0.003) << "particle " << i;
+      ASSERT_EQ(a.p.contacts[i], s->p.contacts[i]);
+      contacts += a.p.contacts[i];
+    }
+  EXPECT_GT(contacts, 4000);  // about two contacts per particle, counted for b and c
+}
+
 }  // namespace
 }  // namespace cf::dem
