@@ -230,13 +230,19 @@ TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
-TEST(Sort, ForcesAndHistoryDoNotDependOnTheParticleOrder) {
-  const Chute chute = plane_chute(40.0, false, 0.05);
+// 1500 spheres fallen into a heap in the cap (4000 steps, never sorted): contacts with springs.
+System heap_in_cap(const Chute& chute) {
   Model m = linear_model(0.75, 0.5);
   m.rolling = RollingModel::constraint;
   System a = bouncing_cap(chute, m, 1500);
   a.nl.sort_interval = 0;
-  for (int k = 0; k < 4000; ++k) step(a);  // fallen into a heap in the cap: contacts with springs
+  for (int k = 0; k < 4000; ++k) step(a);
+  return a;
+}
+
+TEST(Sort, ForcesAndHistoryDoNotDependOnTheParticleOrder) {
+  const Chute chute = plane_chute(40.0, false, 0.05);
+  System a = heap_in_cap(chute);
   System b = a;
   const std::vector<int> order = sort_particles(b, 2.0 * max_radius(b.p) + b.nl.skin);
   bool moved = false;
@@ -270,11 +276,7 @@ TEST(Sort, ForcesAndHistoryDoNotDependOnTheParticleOrder) {
 
 TEST(Tiles, ForcesDoNotDependOnTheTileSize) {
   const Chute chute = plane_chute(40.0, false, 0.05);
-  Model m = linear_model(0.75, 0.5);
-  m.rolling = RollingModel::constraint;
-  System a = bouncing_cap(chute, m, 1500);
-  a.nl.sort_interval = 0;
-  for (int k = 0; k < 4000; ++k) step(a);  // a heap in the cap: contacts with springs
+  System a = heap_in_cap(chute);
   // Tile 1: every pair goes through the reverse rows; one tile: none does.
   System b = a, c = a;
   b.nl.tile = 1;
