@@ -9,9 +9,10 @@
 // lattice (1500 steps = 0.047 s: it collapses onto the plane and starts to slide), then `steps`
 // timed steps; prints the time per particle-step of each, their spread (max / min), and the mean
 // contacts per particle at the start and the end of the timed steps (the state each N is
-// measured in). The sizes run in turn `repeats` times; the spread is of the best time of each size. Then N = big (0:
-// skip) for big_warm + big_steps steps and the peak memory per particle (getrusage ru_maxrss / N; the process's peak,
-// which the big run sets). Prints figures; asserts nothing.
+// measured in). The sizes run in turn `repeats` times; the spread is of the best time of each
+// size. Then N = big (0: skip) for big_warm + big_steps steps and the peak memory per particle
+// (getrusage ru_maxrss / N; the process's peak, which the big run sets). `tile` > 0 sets the
+// row pass's tile (NeighbourList::tile). Prints figures; asserts nothing.
 //
 // The box: an FCC lattice of nearest-neighbour distance d_max (no two spheres overlap), 5 cubic
 // cells (10 planes) high, square in (s, y), so every N has the same depth and the same state at

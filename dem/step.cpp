@@ -96,6 +96,15 @@ V3 local_damping(V3 f, V3 v, double alpha) {  // PFC: F_k -= alpha |F_k| sign(v_
   return {one(f.x, v.x), one(f.y, v.y), one(f.z, v.z)};
 }
 
+// Particle j's share of its pair with i: -F, the force on i, applied at j's contact point
+// (n: the unit normal from j towards i), and the pair's count and normal load.
+inline void add_partner_share(V3& f, V3& t, int& contacts, double& load, double rj, V3 n, V3 force) {
+  f -= force;
+  t += contact_torque(rj, -n, -force);
+  ++contacts;
+  load += dot(force, n);
+}
+
 // The pairs of row i and the walls of i, added to what i's tile has summed for i so far; each
 // pair's force is summed for i and, with the opposite sign and its torque at j's contact point,
 // for j if j < tile_end, else written into j's reverse row. False on wall slot overflow. Writes
@@ -114,11 +123,13 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
   const int* reverse_slot = nl.reverse_slot.data();
   signed char* reverse_touching = nl.reverse_touching.data();
   V3* reverse_force = nl.reverse_force.data();
+  // Entry k's contact flag, and its copy in j's reverse row if it has one.
+  auto set_touching = [&](int k, bool touch) {
+    touching[k] = touch;
+    if (reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = touch;
+  };
   if (!p.active[i]) {  // removed: its pairs are over
-    for (int k = first; k < last; ++k) {
-      touching[k] = 0;
-      if (reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = 0;
-    }
+    for (int k = first; k < last; ++k) set_touching(k, false);
     return true;
   }
   const SphereXR a = sphere[i];
@@ -143,15 +154,13 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
       hit[hits] = k;
       was[hits] = before;
       hits += touch;
-      touching[k] = touch;
-      if (touch != before && reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = touch;  // began or ended
+      if (touch != before) set_touching(k, touch);  // began or ended (rare)
     }
     for (int h = 0; h < hits; ++h) {
       const auto k = static_cast<std::size_t>(hit[h]);
       const auto j = static_cast<std::size_t>(index[k]);
       if (!p.active[j]) {
-        touching[k] = 0;
-        if (reverse_slot[k] >= 0) reverse_touching[reverse_slot[k]] = 0;
+        set_touching(static_cast<int>(k), false);
         continue;
       }
       const SphereXR c = sphere[j];
@@ -169,11 +178,8 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
         g.first_step_fraction = first_step_fraction(g, m.dt);
       }
       const ContactForce cf = contact_force(g, m.particle, nl.spring[k], m.dt);
-      if (j < tile_end) {  // j's share now: -F and the torque of -F at its contact point
-        p.force[j] -= cf.force;
-        p.torque[j] += contact_torque(c.r, -n, -cf.force);
-        ++p.contacts[j];
-        p.normal_load[j] += dot(cf.force, n);
+      if (j < tile_end) {  // j's share now
+        add_partner_share(p.force[j], p.torque[j], p.contacts[j], p.normal_load[j], c.r, n, cf.force);
       } else {
         reverse_force[reverse_slot[k]] = cf.force;
       }
@@ -248,11 +254,7 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
     const auto place = static_cast<std::size_t>(q);
     if (!nl.reverse_touching[place]) continue;
     const V3 d = nl.sphere[static_cast<std::size_t>(nl.reverse_partner[place])].x - b.x;
-    const V3 fk = nl.reverse_force[place], nk = (1.0 / std::sqrt(dot(d, d))) * d;
-    f -= fk;
-    t += contact_torque(rj, -nk, -fk);
-    ++contacts;
-    load += dot(fk, nk);
+    add_partner_share(f, t, contacts, load, rj, (1.0 / std::sqrt(dot(d, d))) * d, nl.reverse_force[place]);
   }
   const double alpha = s.model.local_damping;
   if (alpha > 0.0) {
