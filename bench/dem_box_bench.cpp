@@ -4,21 +4,28 @@
 //
 //   bench_dem_box [threads = 0: all] [warm = 1500] [steps = 400] [big = 1000000] [big_steps = 100]
 //                 [big_warm = 0] [repeats = 3] [sizes = 5000,20000,80000] [tile = 0: by N]
+//                 [layout = both: square, copies or both]
 //
 // For N = 5,000, 20,000 and 80,000 (or `sizes`, comma-separated): `warm` steps from the
 // lattice (1500 steps = 0.047 s: it collapses onto the plane and starts to slide), then `steps`
-// timed steps; prints the time per particle-step of each, their spread (max / min), and the mean
+// timed steps; prints the time per particle-step of each, their spread (max / min), the mean
 // contacts per particle at the start and the end of the timed steps (the state each N is
-// measured in). The sizes run in turn `repeats` times; the spread is of the best time of each
-// size. Then N = big (0: skip) for big_warm + big_steps steps and the peak memory per particle
-// (getrusage ru_maxrss / N; the process's peak, which the big run sets). `tile` > 0 sets the
-// row pass's tile (NeighbourList::tile). Prints figures; asserts nothing.
+// measured in) and the neighbour builds and sorts among the timed steps. The sizes run in turn
+// `repeats` times; the spread is of the best time of each size. Then N = big (0: skip) for
+// big_warm + big_steps steps and the peak memory per particle (getrusage ru_maxrss / N; the
+// process's peak, which the big run sets). `tile` > 0 sets the row pass's tile
+// (NeighbourList::tile). Prints figures; asserts nothing.
 //
 // The box: an FCC lattice of nearest-neighbour distance d_max (no two spheres overlap), 5 cubic
-// cells (10 planes) high, square in (s, y), so every N has the same depth and the same state at
-// the same step; each centre jittered within its own clearance (d_max - d_i) / 2. The spheres
-// are stored in a pseudo-random order (as the cap insertion stores them), so the kernel's
-// spatial sorting is part of what is measured; generation needs no scratch arrays.
+// cells (10 planes) high, square in (s, y); each centre jittered within its own clearance
+// (d_max - d_i) / 2. Two layouts:
+// - square: one box of N. Every N has the same depth, but not the same state: the box spreads at
+//   its upstream and downstream edges, where contacts are fewer, and a smaller box has more of
+//   its spheres there (1.75 contacts per particle at 5k, 2.19 at 80k);
+// - copies: N / N_min identical copies of the smallest box one behind the other along s, 5 cm
+//   apart. Every N is in the same state, so only the cost of the code can differ with N.
+// The spheres are stored in a pseudo-random order (as the cap insertion stores them), so the
+// kernel's spatial sorting is part of what is measured; generation needs no scratch arrays.
 #include <fmt/format.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -56,28 +63,39 @@ double uniform(std::uint64_t k, std::uint64_t stream) {
 }
 
 struct Box {
-  long columns;      // FCC cubic cells along s and along y
+  long columns;      // FCC cubic cells along s and along y of one copy
   double cell;       // cubic cell edge, m
   double spacing;    // nearest-neighbour distance, m
   double width;      // between the side walls, m
-  double s0 = 0.05;  // upstream edge of the box along the plane, m
+  long per_copy;     // spheres in one copy of the box
+  long copies;       // copies one behind the other along s (1: one square box of n)
+  double pitch;      // along s from one copy to the next, m
+  double s0 = 0.05;  // upstream edge of the first copy along the plane, m
+  double length() const { return static_cast<double>(copies - 1) * pitch + static_cast<double>(columns) * cell; }
 };
 
-Box box_for(long n, double d_max) {
+// One square box of n spheres (per_copy = 0 or n), or n / per_copy identical copies of the
+// square box of per_copy spheres, each 5 cm behind the one before (in the 0.06 s simulated a
+// copy spreads by a few millimetres along s, so they never touch).
+Box box_for(long n, double d_max, long per_copy) {
   Box b;
+  b.per_copy = per_copy > 0 ? per_copy : n;
+  b.copies = n / b.per_copy;
   b.spacing = d_max * (1.0 + 1e-6);
   b.cell = b.spacing * std::sqrt(2.0);
-  b.columns = static_cast<long>(std::ceil(std::sqrt(static_cast<double>(n) / (4.0 * cells_high))));
+  b.columns = static_cast<long>(std::ceil(std::sqrt(static_cast<double>(b.per_copy) / (4.0 * cells_high))));
   b.width = static_cast<double>(b.columns) * b.cell + b.spacing;
+  b.pitch = static_cast<double>(b.columns) * b.cell + 0.05;
   return b;
 }
 
-// Lattice site k (FCC: 4 per cubic cell; planes fill from the plane up) in the chute frame.
-ChutePoint site(const Box& b, long k) {
+// Lattice site k of a copy (FCC: 4 per cubic cell; planes fill from the plane up) in the chute
+// frame, in copy c.
+ChutePoint site(const Box& b, long k, long c) {
   static constexpr double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
   const long q = k % 4, cell = k / 4;
   const long ix = cell % b.columns, iy = (cell / b.columns) % b.columns, iz = cell / (b.columns * b.columns);
-  return {b.s0 + (static_cast<double>(ix) + basis[q][0]) * b.cell,
+  return {b.s0 + static_cast<double>(c) * b.pitch + (static_cast<double>(ix) + basis[q][0]) * b.cell,
           -0.5 * b.width + 0.5 * b.spacing + (static_cast<double>(iy) + basis[q][1]) * b.cell,
           0.5 * b.spacing + (static_cast<double>(iz) + basis[q][2]) * b.cell};
 }
@@ -94,14 +112,17 @@ void scrambled(long n, F&& f) {
   }
 }
 
+// The spheres of every copy are the same (diameters and jitter drawn by the index within the
+// copy), so every copy starts in the same state.
 void fill_box(const Box& b, long n, const MaterialParams& m, const Chute& chute, Particles& p) {
   scrambled(n, [&](long k) {
-    const double d = m.diameter_min + (m.diameter_max - m.diameter_min) * uniform(static_cast<std::uint64_t>(k), 0);
+    const auto local = static_cast<std::uint64_t>(k % b.per_copy);
+    const double d = m.diameter_min + (m.diameter_max - m.diameter_min) * uniform(local, 0);
     const double j = 0.5 * (b.spacing - d) / std::sqrt(3.0);  // |jitter| <= (spacing - d) / 2
-    ChutePoint c = site(b, k);
-    c.s += j * (2 * uniform(static_cast<std::uint64_t>(k), 1) - 1);
-    c.y += j * (2 * uniform(static_cast<std::uint64_t>(k), 2) - 1);
-    c.n += j * (2 * uniform(static_cast<std::uint64_t>(k), 3) - 1);
+    ChutePoint c = site(b, k % b.per_copy, k / b.per_copy);
+    c.s += j * (2 * uniform(local, 1) - 1);
+    c.y += j * (2 * uniform(local, 2) - 1);
+    c.n += j * (2 * uniform(local, 3) - 1);
     p.add(to_v3(chute.to_lab(c)), 0.5 * d, m.density);
   });
 }
@@ -146,15 +167,16 @@ struct Timing {
   double wall;
   double contacts_before, contacts_after;  // mean per particle, at the first and last timed step
   double generation;                       // s to fill the box
+  long builds, sorts;                      // neighbour builds and spatial sorts in the timed steps
 };
 
 // The box of n spheres on its own plane: `warm` steps, then `steps` timed ones.
-Timing run_box(const app::FullCase& fc, long n, long warm, long steps, long tile) {
-  const Box b = box_for(n, fc.base.material.diameter_max);
+Timing run_box(const app::FullCase& fc, long n, long per_copy, long warm, long steps, long tile) {
+  const Box b = box_for(n, fc.base.material.diameter_max, per_copy);
   ChuteParams plane = fc.base.chute;
   plane.shape = ChuteShape::plane;
   plane.inclination_deg = inclination_deg;
-  plane.upper_length = b.s0 + static_cast<double>(b.columns) * b.cell + 1.0;
+  plane.upper_length = b.s0 + b.length() + 1.0;
   plane.width = b.width;
   plane.side_walls = true;
   DamParams no_dam = fc.base.dam;
@@ -175,10 +197,17 @@ Timing run_box(const app::FullCase& fc, long n, long warm, long steps, long tile
   const double generation = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
   for (long k = 0; k < warm; ++k) step(s);
   const double z0 = mean_contacts(s.p);
+  const long builds0 = s.nl.builds, sorts0 = s.nl.sorts;
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) step(s);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {wall / (static_cast<double>(n) * static_cast<double>(steps)), wall, z0, mean_contacts(s.p), generation};
+  return {wall / (static_cast<double>(n) * static_cast<double>(steps)),
+          wall,
+          z0,
+          mean_contacts(s.p),
+          generation,
+          s.nl.builds - builds0,
+          s.nl.sorts - sorts0};
 }
 
 }  // namespace
@@ -214,25 +243,53 @@ int main(int argc, char** argv) {
       c = *end == ',' ? end + 1 : end;
     }
   }
-  std::vector<double> best(sizes.size(), 1e30);
-  for (long rep = 1; rep <= repeats; ++rep)
-    for (std::size_t k = 0; k < sizes.size(); ++k) {
-      const long n = sizes[k];
-      const Box b = box_for(n, fc.base.material.diameter_max);
-      const Timing t = run_box(fc, n, warm, steps, tile);
-      best[k] = std::min(best[k], t.seconds_per_particle_step);
-      fmt::print(
-          "repeat {}: N = {:7d} ({:.3f} m square): {} + {} steps, {:.2f} s timed: {:.1f} ns per particle-step "
-          "({:.3g} particle-steps/s), contacts per particle {:.2f} -> {:.2f}; {}\n",
-          rep, n, static_cast<double>(b.columns) * b.cell, warm, steps, t.wall, 1e9 * t.seconds_per_particle_step,
-          1.0 / t.seconds_per_particle_step, t.contacts_before, t.contacts_after, load_average());
+  // Two layouts: one square box of N (its state depends on N: a smaller box has more of its
+  // spheres near the spreading edges), and N / N_min copies of the smallest box, where every N is
+  // in the same state and only the cost of the code can differ.
+  bool square = true, copies = true;
+  if (argc > 10) {
+    const std::string layout = argv[10];
+    square = layout == "square" || layout == "both";
+    copies = layout == "copies" || layout == "both";
+    if (!square && !copies) {
+      fmt::print(stderr, "bench_dem_box: layout must be square, copies or both, got '{}'\n", layout);
+      return 2;
     }
-  for (std::size_t k = 0; k < sizes.size(); ++k)
-    fmt::print("best of {}: N = {:7d}: {:.1f} ns per particle-step\n", repeats, sizes[k], 1e9 * best[k]);
-  fmt::print("spread of the best time per particle-step (max / min): {:.3f} (acceptance: within 20 %, <= 1.20)\n",
-             *std::max_element(best.begin(), best.end()) / *std::min_element(best.begin(), best.end()));
+  }
+  const long smallest = *std::min_element(sizes.begin(), sizes.end());
+  for (const long n : sizes)
+    if (copies && n % smallest != 0) {
+      fmt::print(stderr, "bench_dem_box: for the copies layout every size must be a multiple of {}, got {}\n", smallest,
+                 n);
+      return 2;
+    }
+  for (const bool copied : {false, true}) {
+    if (copied ? !copies : !square) continue;
+    const long per_copy = copied ? smallest : 0;
+    std::vector<double> best(sizes.size(), 1e30);
+    for (long rep = 1; rep <= repeats; ++rep)
+      for (std::size_t k = 0; k < sizes.size(); ++k) {
+        const long n = sizes[k];
+        const Box b = box_for(n, fc.base.material.diameter_max, per_copy);
+        const Timing t = run_box(fc, n, per_copy, warm, steps, tile);
+        best[k] = std::min(best[k], t.seconds_per_particle_step);
+        fmt::print(
+            "{} repeat {}: N = {:7d} ({} x {:.3f} m square): {} + {} steps, {:.2f} s timed: {:.1f} ns per "
+            "particle-step ({:.3g} particle-steps/s), contacts per particle {:.2f} -> {:.2f}, {} builds, {} sorts; "
+            "{}\n",
+            copied ? "copies" : "square", rep, n, b.copies, static_cast<double>(b.columns) * b.cell, warm, steps,
+            t.wall, 1e9 * t.seconds_per_particle_step, 1.0 / t.seconds_per_particle_step, t.contacts_before,
+            t.contacts_after, t.builds, t.sorts, load_average());
+      }
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      fmt::print("{} best of {}: N = {:7d}: {:.1f} ns per particle-step\n", copied ? "copies" : "square", repeats,
+                 sizes[k], 1e9 * best[k]);
+    fmt::print("{}: spread of the best time per particle-step (max / min): {:.3f} (acceptance: within 20 %, <= 1.20)\n",
+               copied ? "copies of the smallest box" : "one square box of N",
+               *std::max_element(best.begin(), best.end()) / *std::min_element(best.begin(), best.end()));
+  }
   if (big > 0) {
-    const Timing t = run_box(fc, big, big_warm, big_steps, tile);
+    const Timing t = run_box(fc, big, 0, big_warm, big_steps, tile);
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     fmt::print(
