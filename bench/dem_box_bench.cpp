@@ -4,7 +4,7 @@
 //
 //   bench_dem_box [threads = 0: all] [warm = 1500] [steps = 400] [big = 1000000] [big_steps = 100]
 //                 [big_warm = 0] [repeats = 3] [sizes = 5000,20000,80000] [tile = 0: by N]
-//                 [layout = both: square, copies or both]
+//                 [layout = both: square, copies or both] [prefetch_from = -1: the default]
 //
 // For N = 5,000, 20,000 and 80,000 (or `sizes`, comma-separated): `warm` steps from the
 // lattice (1500 steps = 0.047 s: it collapses onto the plane and starts to slide), then `steps`
@@ -14,7 +14,8 @@
 // `repeats` times; the spread is of the best time of each size. Then N = big (0: skip) for
 // big_warm + big_steps steps and the peak memory per particle (getrusage ru_maxrss / N; the
 // process's peak, which the big run sets). `tile` > 0 sets the row pass's tile
-// (NeighbourList::tile). Prints figures; asserts nothing.
+// (NeighbourList::tile), `prefetch_from` >= 0 the particle count from which the row pass
+// prefetches (NeighbourList::prefetch_from). Prints figures; asserts nothing.
 //
 // The box: an FCC lattice of nearest-neighbour distance d_max (no two spheres overlap), 5 cubic
 // cells (10 planes) high, square in (s, y); each centre jittered within its own clearance
@@ -171,7 +172,7 @@ struct Timing {
 };
 
 // The box of n spheres on its own plane: `warm` steps, then `steps` timed ones.
-Timing run_box(const app::FullCase& fc, long n, long per_copy, long warm, long steps, long tile) {
+Timing run_box(const app::FullCase& fc, long n, long per_copy, long warm, long steps, long tile, long prefetch_from) {
   const Box b = box_for(n, fc.base.material.diameter_max, per_copy);
   ChuteParams plane = fc.base.chute;
   plane.shape = ChuteShape::plane;
@@ -186,6 +187,7 @@ Timing run_box(const app::FullCase& fc, long n, long per_copy, long warm, long s
   s.model = make_model(fc.base, fc.dem);
   s.nl.skin = fc.dem.neighbour_skin;
   if (tile > 0) s.nl.tile = static_cast<std::size_t>(tile);  // particles per tile of the row pass
+  if (prefetch_from >= 0) s.nl.prefetch_from = static_cast<std::size_t>(prefetch_from);
   s.walls.chute = &chute;
   s.walls.surface = true;
   s.walls.side_walls = true;
@@ -222,6 +224,7 @@ int main(int argc, char** argv) {
   const long big_warm = argc > 6 ? std::atol(argv[6]) : 0;  // > 0: the memory of a denser state
   const long repeats = argc > 7 ? std::max(1L, std::atol(argv[7])) : 3;
   const long tile = argc > 9 ? std::atol(argv[9]) : 0;
+  const long prefetch_from = argc > 11 ? std::atol(argv[11]) : -1;
   if (threads > 0) omp_set_num_threads(threads);
   const app::FullCase fc = app::load_case("", {});
   fmt::print("dense box on a {} degree plane between side walls, FCC lattice {} cells high, {} threads, dt {:.4g} s\n",
@@ -271,7 +274,7 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < sizes.size(); ++k) {
         const long n = sizes[k];
         const Box b = box_for(n, fc.base.material.diameter_max, per_copy);
-        const Timing t = run_box(fc, n, per_copy, warm, steps, tile);
+        const Timing t = run_box(fc, n, per_copy, warm, steps, tile, prefetch_from);
         best[k] = std::min(best[k], t.seconds_per_particle_step);
         fmt::print(
             "{} repeat {}: N = {:7d} ({} x {:.3f} m square): {} + {} steps, {:.2f} s timed: {:.1f} ns per "
@@ -289,7 +292,7 @@ int main(int argc, char** argv) {
                *std::max_element(best.begin(), best.end()) / *std::min_element(best.begin(), best.end()));
   }
   if (big > 0) {
-    const Timing t = run_box(fc, big, 0, big_warm, big_steps, tile);
+    const Timing t = run_box(fc, big, 0, big_warm, big_steps, tile, prefetch_from);
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     fmt::print(

@@ -6,6 +6,7 @@
 //                                        write DIR/params.lmp, the LAMMPS parameters mapped from ours
 //   bench_dem_plane run DIR [steps = 2000] [threads = 0: all] [skin = dem.neighbour_skin, m]
 //                       [tile = 0: by the particle count; particles per tile of the row pass]
+//                       [prefetch_from = -1: the default; NeighbourList::prefetch_from]
 //                                        run `steps` steps from DIR/settled.data; print the
 //                                        particle-steps per second, the centre-of-mass
 //                                        displacement in the chute frame and the peak memory
@@ -216,7 +217,7 @@ V3 centre_of_mass(const Particles& p) {
   return (1.0 / m) * c;
 }
 
-int run(const fs::path& dir, long steps, int threads, double skin, long tile) {
+int run(const fs::path& dir, long steps, int threads, double skin, long tile, long prefetch_from) {
   if (threads > 0) omp_set_num_threads(threads);
   const app::FullCase fc = app::load_case("", {});
   const Settled st = read_data(dir / "settled.data");
@@ -232,6 +233,7 @@ int run(const fs::path& dir, long steps, int threads, double skin, long tile) {
   s.model.rolling = RollingModel::free;  // LAMMPS has no rolling constraint
   s.nl.skin = skin > 0 ? skin : fc.dem.neighbour_skin;
   if (tile > 0) s.nl.tile = static_cast<std::size_t>(tile);
+  if (prefetch_from >= 0) s.nl.prefetch_from = static_cast<std::size_t>(prefetch_from);
   s.walls.chute = &chute;
   s.walls.surface = true;
   s.walls.side_walls = false;
@@ -278,8 +280,10 @@ int main(int argc, char** argv) {
     if (mode == "prepare" && argc == 3) return prepare(argv[2]);
     if (mode == "run" && argc >= 3)
       return run(argv[2], argc > 3 ? std::atol(argv[3]) : 2000, argc > 4 ? std::atoi(argv[4]) : 0,
-                 argc > 5 ? std::atof(argv[5]) : 0.0, argc > 6 ? std::atol(argv[6]) : 0);
-    fmt::print(stderr, "usage: bench_dem_plane prepare DIR | run DIR [steps] [threads] [skin_m] [tile]\n");
+                 argc > 5 ? std::atof(argv[5]) : 0.0, argc > 6 ? std::atol(argv[6]) : 0,
+                 argc > 7 ? std::atol(argv[7]) : -1);
+    fmt::print(stderr,
+               "usage: bench_dem_plane prepare DIR | run DIR [steps] [threads] [skin_m] [tile] [prefetch_from]\n");
     return 2;
   } catch (const InputError& e) {
     fmt::print(stderr, "bench_dem_plane: {}\n", e.what());

@@ -105,13 +105,19 @@ inline void add_partner_share(V3& f, V3& t, int& contacts, double& load, double 
   load += dot(force, n);
 }
 
+// Entries of the row pass's prefetch ahead of the screen: about 6 rows, some 500 cycles before
+// the partner is read.
+constexpr int prefetch_ahead = 32;
+
 // The pairs of row i and the walls of i, added to what i's tile has summed for i so far; each
 // pair's force is summed for i and, with the opposite sign and its torque at j's contact point,
 // for j if j < tile_end, else written into j's reverse row. False on wall slot overflow. Writes
 // only row i's entries, their reverse places and the particles of i's tile. The entries are
 // screened a block at a time by distance alone (no branch), then the contacts among them are
-// evaluated in the order of the row.
-template <Law law>
+// evaluated in the order of the row. With `prefetch` the screen asks for the data of the partner
+// prefetch_ahead entries on (its centre, and its motion if it touched at the last step): for
+// large N the partners a Morton jump away are no longer in cache.
+template <Law law, bool prefetch>
 bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
   Particles& p = s.p;
   NeighbourList& nl = s.nl;
@@ -134,6 +140,7 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
   }
   const SphereXR a = sphere[i];
   const StarMotion* star = p.star.data();
+  const int entries = static_cast<int>(nl.index.size());
   const double ri = a.r, mi = star[i].mass;
   const V3 xi = a.x, vi = star[i].velocity, wi = star[i].omega;
   V3 f = p.force[i] + mi * m.gravity, t = p.torque[i], base{};
@@ -146,6 +153,11 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
     const int end = std::min(last, b + block);
     int hits = 0;
     for (int k = b; k < end; ++k) {
+      if (prefetch && k + prefetch_ahead < entries) {  // the partner's centre, and its motion if it was touching
+        const int ahead = index[k + prefetch_ahead];
+        __builtin_prefetch(&sphere[ahead]);
+        if (touching[k + prefetch_ahead]) __builtin_prefetch(&star[ahead]);
+      }
       const SphereXR c = sphere[index[k]];
       const V3 d = xi - c.x;
       const double reach = ri + c.r;
@@ -269,7 +281,7 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
 }
 
 // The rows of one tile [first, end), from zero.
-template <Law law>
+template <Law law, bool prefetch>
 bool tile_forces(System& s, std::size_t first, std::size_t end) {
   Particles& p = s.p;
   for (std::size_t i = first; i < end; ++i) {
@@ -278,7 +290,7 @@ bool tile_forces(System& s, std::size_t first, std::size_t end) {
     p.normal_load[i] = 0.0;
   }
   bool ok = true;
-  for (std::size_t i = first; i < end; ++i) ok &= row_forces<law>(s, i, end);
+  for (std::size_t i = first; i < end; ++i) ok &= row_forces<law, prefetch>(s, i, end);
   return ok;
 }
 
@@ -288,14 +300,18 @@ void evaluate_forces(System& s, const RollingTable* kick) {
   const std::size_t n = s.p.size();
   const std::size_t tile = tile_size(s.nl, n), tiles = (n + tile - 1) / tile;
   const bool linear = s.model.particle.law == Law::linear;
+  const bool prefetch = n >= s.nl.prefetch_from;
   bool overflow = false;
 #pragma omp parallel if (n > 1024)
   {
 #pragma omp for schedule(dynamic, 1) reduction(|| : overflow)
     for (std::size_t b = 0; b < tiles; ++b) {
       const std::size_t first = b * tile, end = std::min(n, first + tile);
-      if (!(linear ? tile_forces<Law::linear>(s, first, end) : tile_forces<Law::hertz_mindlin>(s, first, end)))
-        overflow = true;
+      const bool ok = linear ? (prefetch ? tile_forces<Law::linear, true>(s, first, end)
+                                         : tile_forces<Law::linear, false>(s, first, end))
+                             : (prefetch ? tile_forces<Law::hertz_mindlin, true>(s, first, end)
+                                         : tile_forces<Law::hertz_mindlin, false>(s, first, end));
+      if (!ok) overflow = true;
     }
 #pragma omp for schedule(dynamic, 256)
     for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j, kick);

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <limits>
+#include <utility>
+
 #include "core/case.hpp"
 #include "dem/release.hpp"
 #include "dem/spatial_sort.hpp"
@@ -301,6 +304,31 @@ TEST(Tiles, ForcesDoNotDependOnTheTileSize) {
       contacts += a.p.contacts[i];
     }
   EXPECT_GT(contacts, 4000);  // about two contacts per particle, counted for b and c
+}
+
+// The row pass's prefetch (for large N) asks for data and changes nothing: the same trajectory
+// to the bit, through contacts that begin and end and several neighbour builds.
+TEST(Prefetch, TheSameTrajectoryToTheBit) {
+  const Chute chute = plane_chute(40.0, false, 0.05);
+  System a = heap_in_cap(chute);
+  System b = a;
+  a.nl.prefetch_from = std::numeric_limits<std::size_t>::max();
+  b.nl.prefetch_from = 0;
+  const long builds = a.nl.builds;
+  for (int k = 0; k < 300; ++k) {
+    step(a);
+    step(b);
+  }
+  ASSERT_GT(a.nl.builds, builds);
+  for (std::size_t i = 0; i < a.p.size(); ++i) {
+    for (const auto& [u, v] : {std::pair{a.p.position[i], b.p.position[i]},
+                               {a.p.velocity[i], b.p.velocity[i]},
+                               {a.p.omega[i], b.p.omega[i]}}) {
+      ASSERT_EQ(u.x, v.x) << "particle " << i;
+      ASSERT_EQ(u.y, v.y) << "particle " << i;
+      ASSERT_EQ(u.z, v.z) << "particle " << i;
+    }
+  }
 }
 
 }  // namespace
