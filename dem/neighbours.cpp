@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "dem/tile_share.hpp"
+
 namespace cf::dem {
 
 namespace {
@@ -64,21 +66,22 @@ void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
     if (p.active[i]) nl.bucket_particles[nl.count[bucket_of(nl.cell[i], mask)]++] = static_cast<int>(i);
 }
 
-// The rows in one pass: the particles in blocks of 1024 taken by the threads as they come (the
-// two cores of a VM may differ in speed), each block's rows listed into its own buffer, sorted
-// by j; the buffers are then joined in block order.
+// The rows in one pass: each thread lists the rows of its own tiles (TileShare), each tile's
+// rows into its own buffer, sorted by j; the buffers are then joined in tile order.
 void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t mask) {
   const std::size_t n = p.size();
-  constexpr std::size_t block = 1024;
+  const std::size_t block = tile_size(nl, n);
   const std::size_t blocks = (n + block - 1) / block;
   nl.count.assign(n, 0);
   nl.start.assign(n + 1, 0);
   nl.row_blocks.resize(std::max(nl.row_blocks.size(), blocks));
   std::vector<std::size_t> first(blocks + 1, 0);
-#pragma omp parallel if (n > 1024)
+  const int threads = team_size(n);
+  const std::vector<std::size_t>& share = tile_share(nl.share, blocks, threads);
+#pragma omp parallel num_threads(threads)
   {
-#pragma omp for schedule(dynamic, 1)
-    for (std::size_t b = 0; b < blocks; ++b) {
+    const TileRange own = owned_tiles(share);
+    for (std::size_t b = own.first; b < own.end; ++b) {
       std::vector<int>& rows = nl.row_blocks[b];
       rows.clear();
       for (std::size_t i = b * block, end = std::min(n, i + block); i < end; ++i) {
@@ -96,14 +99,14 @@ void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
         nl.count[i] = static_cast<int>(rows.size() - row);
       }
     }
+#pragma omp barrier
 #pragma omp single
     {
       for (std::size_t b = 0; b < blocks; ++b) first[b + 1] = first[b] + nl.row_blocks[b].size();
       for (std::size_t i = 0; i < n; ++i) nl.start[i + 1] = nl.start[i] + nl.count[i];
       nl.index.resize(first[blocks]);
     }
-#pragma omp for schedule(dynamic, 1)
-    for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t b = own.first; b < own.end; ++b)
       std::copy(nl.row_blocks[b].begin(), nl.row_blocks[b].end(),
                 nl.index.begin() + static_cast<std::ptrdiff_t>(first[b]));
   }
@@ -142,8 +145,11 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
   nl.spring.assign(m, V3{});
   nl.reverse_touching.assign(nl.reverse_partner.size(), 0);
   if (h.size() == 0) return;
-#pragma omp parallel for schedule(dynamic, 1024) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i)
+  const std::size_t tile = tile_size(nl, n);
+  const int threads = team_size(n);
+  const std::vector<std::size_t>& share = tile_share(nl.share, (n + tile - 1) / tile, threads);
+#pragma omp parallel num_threads(threads)
+  for_owned_particles(share, tile, n, [&](std::size_t i) {
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       V3 xi;
       if (find_spring(h, p.id[i], p.id[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])], xi)) {
@@ -153,6 +159,7 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
         nl.spring[static_cast<std::size_t>(k)] = xi;
       }
     }
+  });
 }
 
 }  // namespace
@@ -226,9 +233,12 @@ void build_neighbours(System& s) {
   const std::size_t n = p.size();
   const double skin = s.nl.skin;
   s.nl.near_walls.assign(n, 0);
-#pragma omp parallel for schedule(dynamic, 1024) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
+  const std::size_t tile = tile_size(s.nl, n);
+  const int threads = team_size(n);
+  const std::vector<std::size_t>& share = tile_share(s.nl.share, (n + tile - 1) / tile, threads);
+#pragma omp parallel num_threads(threads)
+  for_owned_particles(share, tile, n, [&](std::size_t i) {
+    if (!p.active[i]) return;
     const Vec3 x = to_vec3(p.position[i]);
     const double reach = p.radius[i] + skin;
     unsigned char bits = 0;
@@ -241,7 +251,7 @@ void build_neighbours(System& s) {
     if (w.dam && ch.dam_distance(x).distance < reach) bits |= wall_bit(wall_dam);
     if (w.cap && ch.cap_distance(x, w.cap_lift).distance < reach) bits |= wall_bit(wall_cap);
     s.nl.near_walls[i] = bits;
-  }
+  });
   s.nl.reference_cap_lift = w.cap_lift;
   s.nl.reference_walls = enabled_walls(w);
 }

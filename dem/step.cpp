@@ -1,6 +1,7 @@
 #include "dem/step.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include "core/error.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/spatial_sort.hpp"
+#include "dem/tile_share.hpp"
 
 namespace cf::dem {
 
@@ -294,18 +296,21 @@ bool tile_forces(System& s, std::size_t first, std::size_t end) {
   return ok;
 }
 
-// Pass B (rows, a tile per thread at a time) and pass C (reverse rows, and the final kick if
-// `kick`).
+// Pass B (rows, each thread its own tiles) and pass C (reverse rows, and the final kick if
+// `kick`), then the threads' share of the tiles is rebalanced.
 void evaluate_forces(System& s, const RollingTable* kick) {
   const std::size_t n = s.p.size();
   const std::size_t tile = tile_size(s.nl, n), tiles = (n + tile - 1) / tile;
   const bool linear = s.model.particle.law == Law::linear;
   const bool prefetch = n >= s.nl.prefetch_from;
+  const int threads = team_size(n);
+  const std::vector<std::size_t>& share = tile_share(s.nl.share, tiles, threads);
   bool overflow = false;
-#pragma omp parallel if (n > 1024)
+#pragma omp parallel num_threads(threads) reduction(|| : overflow)
   {
-#pragma omp for schedule(dynamic, 1) reduction(|| : overflow)
-    for (std::size_t b = 0; b < tiles; ++b) {
+    const TileRange own = owned_tiles(share);
+    const double t0 = omp_get_wtime();
+    for (std::size_t b = own.first; b < own.end; ++b) {
       const std::size_t first = b * tile, end = std::min(n, first + tile);
       const bool ok = linear ? (prefetch ? tile_forces<Law::linear, true>(s, first, end)
                                          : tile_forces<Law::linear, false>(s, first, end))
@@ -313,9 +318,14 @@ void evaluate_forces(System& s, const RollingTable* kick) {
                                          : tile_forces<Law::hertz_mindlin, false>(s, first, end));
       if (!ok) overflow = true;
     }
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t j = 0; j < n; ++j) reverse_forces(s, j, kick);
+    const double t1 = omp_get_wtime();
+#pragma omp barrier
+    const double t2 = omp_get_wtime();
+    for_owned_particles(share, tile, n, [&](std::size_t j) { reverse_forces(s, j, kick); });
+    if (s.nl.share.busy.size() == static_cast<std::size_t>(omp_get_num_threads()))
+      s.nl.share.busy[static_cast<std::size_t>(omp_get_thread_num())] = (t1 - t0) + (omp_get_wtime() - t2);
   }
+  rebalance(s.nl.share);
   if (overflow)
     throw RunError(fmt::format("t = {:.6f} s: a particle touches more than {} walls at once (overlaps far too large?)",
                                s.time, max_wall_contacts));
@@ -335,10 +345,12 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
   const double limit = 0.5 * nl.skin;
   double vmax2 = 0.0;
   bool bad = false, moved = !have_reference;
-// Dynamic chunks: the two cores of a VM may differ in speed.
-#pragma omp parallel for schedule(dynamic, 1024) reduction(max : vmax2) reduction(|| : bad, moved) if (n > 1024)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!p.active[i]) continue;
+  const std::size_t tile = tile_size(nl, n);
+  const int threads = team_size(n);
+  const std::vector<std::size_t>& share = tile_share(nl.share, (n + tile - 1) / tile, threads);
+#pragma omp parallel num_threads(threads) reduction(max : vmax2) reduction(|| : bad, moved)
+  for_owned_particles(share, tile, n, [&](std::size_t i) {
+    if (!p.active[i]) return;
     const V3 dv = (h * p.inv_mass[i]) * p.force[i], dw = (h * p.inv_inertia[i]) * p.torque[i];
     p.velocity[i] += dv;
     p.omega[i] += dw;
@@ -353,7 +365,7 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
       const double grown = p.radius[i] - nl.reference_radius[i];
       if (grown == 0.0 ? dot(d, d) > limit * limit : norm(d) + grown > limit) moved = true;
     }
-  }
+  });
   return {bad ? std::nan("") : vmax2, moved};
 }
 

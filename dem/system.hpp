@@ -70,6 +70,17 @@ struct alignas(32) SphereXR {
   double r;
 };
 
+// The tiles each thread owns in the per-particle passes of a step (rows, reverse rows, drift):
+// thread t takes tiles [first[t], first[t + 1]) in all of them, so a particle's data stays in the
+// cache of one core (on this VM the two vCPUs are far apart: a line written by one core costs the
+// other about 230 ns). The bounds follow the threads' speeds, which differ by 15-60 % on a VM:
+// after each force evaluation a bound moves by one tile towards the thread that was idle. Which
+// thread computes a tile never changes a result.
+struct TileShare {
+  std::vector<std::size_t> first;  // size threads + 1; first.back() = the number of tiles
+  std::vector<double> busy;        // seconds in the last force evaluation, per thread
+};
+
 // Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
 // by j. The rows are evaluated a tile at a time (`tile` consecutive particles, one thread per
 // tile); each pair's force is evaluated once, by row i. A partner j in i's tile takes its share
@@ -94,6 +105,7 @@ struct NeighbourList {
   // at 40k and 80k, where a particle's partners a Morton jump away are out of cache, and 0.95x at
   // 18k, where they are not).
   std::size_t prefetch_from = 32768;
+  TileShare share;
   // Reverse rows: for each j the entries k = (i, j) from other tiles in increasing i. Entry k's
   // place q there (reverse_slot[k], -1 within the tile); per place the partner i, the entry's
   // contact flag and, while in contact, the force on i of the last evaluation, written there by
