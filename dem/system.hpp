@@ -101,11 +101,11 @@ struct NeighbourList {
   // Particles per tile of the row pass (0: by the particle count, tile_size()); a pair (i, j)
   // with j < (i / tile + 1) tile is summed by the row itself.
   std::size_t tile = 0;
-  // From this particle count on the row pass prefetches the partners' data (on this machine: 1.1x
-  // at 40k and 80k, where a particle's partners a Morton jump away are out of cache, and 0.95x at
-  // 18k, where they are not).
+  // From this particle count on the row pass prefetches the partners' data (on this machine 1.2
+  // times at 80k and 1.1 at 40k, where a particle's partners a Morton jump away are out of cache;
+  // 0.93 at 18k, where they are not).
   std::size_t prefetch_from = 32768;
-  TileShare share;
+  TileShare share;  // the threads' tiles
   // Reverse rows: for each j the entries k = (i, j) from other tiles in increasing i. Entry k's
   // place q there (reverse_slot[k], -1 within the tile); per place the partner i, the entry's
   // contact flag and, while in contact, the force on i of the last evaluation, written there by

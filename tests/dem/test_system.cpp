@@ -5,10 +5,12 @@
 
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "core/case.hpp"
 #include "dem/release.hpp"
 #include "dem/spatial_sort.hpp"
+#include "dem/tile_share.hpp"
 #include "helpers.hpp"
 
 namespace cf::dem {
@@ -304,6 +306,26 @@ TEST(Tiles, ForcesDoNotDependOnTheTileSize) {
       contacts += a.p.contacts[i];
     }
   EXPECT_GT(contacts, 4000);  // about two contacts per particle, counted for b and c
+}
+
+// The threads' share of the tiles follows their speeds a tile at a time and never leaves a
+// thread without tiles.
+TEST(TileShare, MovesOneTileTowardsTheIdleThread) {
+  TileShare share;
+  ASSERT_EQ(tile_share(share, 10, 2), (std::vector<std::size_t>{0, 5, 10}));
+  share.busy = {1.0, 1.05};  // within a tile's time (0.205 s): stays
+  rebalance(share);
+  EXPECT_EQ(share.first, (std::vector<std::size_t>{0, 5, 10}));
+  share.busy = {2.0, 1.0};  // thread 0 is slower: it gives up one tile
+  rebalance(share);
+  EXPECT_EQ(share.first, (std::vector<std::size_t>{0, 4, 10}));
+  for (int k = 0; k < 20; ++k) {
+    share.busy = {0.0, 1.0};  // thread 1 far slower, every time: down to one tile
+    rebalance(share);
+  }
+  EXPECT_EQ(share.first, (std::vector<std::size_t>{0, 9, 10}));
+  // A new tile count or team starts from even shares.
+  EXPECT_EQ(tile_share(share, 9, 3), (std::vector<std::size_t>{0, 3, 6, 9}));
 }
 
 // The row pass's prefetch (for large N) asks for data and changes nothing: the same trajectory
