@@ -70,17 +70,15 @@ void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
 // rows into its own buffer, sorted by j; the buffers are then joined in tile order.
 void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t mask) {
   const std::size_t n = p.size();
-  const std::size_t block = tile_size(nl, n);
-  const std::size_t blocks = (n + block - 1) / block;
+  const TilePlan plan = plan_tiles(nl, n);
+  const std::size_t block = plan.tile, blocks = plan.tiles;
   nl.count.assign(n, 0);
   nl.start.assign(n + 1, 0);
   nl.row_blocks.resize(std::max(nl.row_blocks.size(), blocks));
   std::vector<std::size_t> first(blocks + 1, 0);
-  const int threads = team_size(n);
-  const std::vector<std::size_t>& share = tile_share(nl.share, blocks, threads);
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(plan.threads)
   {
-    const TileRange own = owned_tiles(share);
+    const TileRange own = owned_tiles(plan);
     for (std::size_t b = own.first; b < own.end; ++b) {
       std::vector<int>& rows = nl.row_blocks[b];
       rows.clear();
@@ -145,11 +143,9 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
   nl.spring.assign(m, V3{});
   nl.reverse_touching.assign(nl.reverse_partner.size(), 0);
   if (h.size() == 0) return;
-  const std::size_t tile = tile_size(nl, n);
-  const int threads = team_size(n);
-  const std::vector<std::size_t>& share = tile_share(nl.share, (n + tile - 1) / tile, threads);
-#pragma omp parallel num_threads(threads)
-  for_owned_particles(share, tile, n, [&](std::size_t i) {
+  const TilePlan plan = plan_tiles(nl, n);
+#pragma omp parallel num_threads(plan.threads)
+  for_owned_particles(plan, [&](std::size_t i) {
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       V3 xi;
       if (find_spring(h, p.id[i], p.id[static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)])], xi)) {
@@ -233,11 +229,9 @@ void build_neighbours(System& s) {
   const std::size_t n = p.size();
   const double skin = s.nl.skin;
   s.nl.near_walls.assign(n, 0);
-  const std::size_t tile = tile_size(s.nl, n);
-  const int threads = team_size(n);
-  const std::vector<std::size_t>& share = tile_share(s.nl.share, (n + tile - 1) / tile, threads);
-#pragma omp parallel num_threads(threads)
-  for_owned_particles(share, tile, n, [&](std::size_t i) {
+  const TilePlan plan = plan_tiles(s.nl, n);
+#pragma omp parallel num_threads(plan.threads)
+  for_owned_particles(plan, [&](std::size_t i) {
     if (!p.active[i]) return;
     const Vec3 x = to_vec3(p.position[i]);
     const double reach = p.radius[i] + skin;

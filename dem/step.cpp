@@ -300,15 +300,14 @@ bool tile_forces(System& s, std::size_t first, std::size_t end) {
 // `kick`), then the threads' share of the tiles is rebalanced.
 void evaluate_forces(System& s, const RollingTable* kick) {
   const std::size_t n = s.p.size();
-  const std::size_t tile = tile_size(s.nl, n), tiles = (n + tile - 1) / tile;
+  const TilePlan plan = plan_tiles(s.nl, n);
+  const std::size_t tile = plan.tile;
   const bool linear = s.model.particle.law == Law::linear;
   const bool prefetch = n >= s.nl.prefetch_from;
-  const int threads = team_size(n);
-  const std::vector<std::size_t>& share = tile_share(s.nl.share, tiles, threads);
   bool overflow = false;
-#pragma omp parallel num_threads(threads) reduction(|| : overflow)
+#pragma omp parallel num_threads(plan.threads) reduction(|| : overflow)
   {
-    const TileRange own = owned_tiles(share);
+    const TileRange own = owned_tiles(plan);
     const double t0 = omp_get_wtime();
     for (std::size_t b = own.first; b < own.end; ++b) {
       const std::size_t first = b * tile, end = std::min(n, first + tile);
@@ -321,7 +320,7 @@ void evaluate_forces(System& s, const RollingTable* kick) {
     const double t1 = omp_get_wtime();
 #pragma omp barrier
     const double t2 = omp_get_wtime();
-    for_owned_particles(share, tile, n, [&](std::size_t j) { reverse_forces(s, j, kick); });
+    for_owned_particles(plan, [&](std::size_t j) { reverse_forces(s, j, kick); });
     if (s.nl.share.busy.size() == static_cast<std::size_t>(omp_get_num_threads()))
       s.nl.share.busy[static_cast<std::size_t>(omp_get_thread_num())] = (t1 - t0) + (omp_get_wtime() - t2);
   }
@@ -345,11 +344,9 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
   const double limit = 0.5 * nl.skin;
   double vmax2 = 0.0;
   bool bad = false, moved = !have_reference;
-  const std::size_t tile = tile_size(nl, n);
-  const int threads = team_size(n);
-  const std::vector<std::size_t>& share = tile_share(nl.share, (n + tile - 1) / tile, threads);
-#pragma omp parallel num_threads(threads) reduction(max : vmax2) reduction(|| : bad, moved)
-  for_owned_particles(share, tile, n, [&](std::size_t i) {
+  const TilePlan plan = plan_tiles(nl, n);
+#pragma omp parallel num_threads(plan.threads) reduction(max : vmax2) reduction(|| : bad, moved)
+  for_owned_particles(plan, [&](std::size_t i) {
     if (!p.active[i]) return;
     const V3 dv = (h * p.inv_mass[i]) * p.force[i], dw = (h * p.inv_inertia[i]) * p.torque[i];
     p.velocity[i] += dv;

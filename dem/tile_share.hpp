@@ -12,9 +12,8 @@
 
 namespace cf::dem {
 
-// The team of a pass over n particles, and its share of the tiles (even when the count of
-// tiles or threads has changed).
-inline int team_size(std::size_t n) { return n > 1024 ? omp_get_max_threads() : 1; }
+// The share of the tiles for a team of `threads` (even when the count of tiles or threads has
+// changed).
 inline const std::vector<std::size_t>& tile_share(TileShare& share, std::size_t tiles, int threads) {
   std::vector<std::size_t>& first = share.first;
   const auto team = static_cast<std::size_t>(threads);
@@ -41,22 +40,34 @@ inline void rebalance(TileShare& share) {
   }
 }
 
+// A parallel pass over n particles: the tile, the tile count, the team and its share.
+struct TilePlan {
+  std::size_t n, tile, tiles;
+  int threads;
+  const std::vector<std::size_t>* share;
+};
+inline TilePlan plan_tiles(NeighbourList& nl, std::size_t n) {
+  const std::size_t tile = tile_size(nl, n), tiles = (n + tile - 1) / tile;
+  const int threads = n > 1024 ? omp_get_max_threads() : 1;
+  return {n, tile, tiles, threads, &tile_share(nl.share, tiles, threads)};
+}
+
 // The calling thread's tiles [first, end) (an even share if the team is not the one planned).
 struct TileRange {
   std::size_t first, end;
 };
-inline TileRange owned_tiles(const std::vector<std::size_t>& share) {
+inline TileRange owned_tiles(const TilePlan& plan) {
+  const std::vector<std::size_t>& share = *plan.share;
   const auto t = static_cast<std::size_t>(omp_get_thread_num()), team = static_cast<std::size_t>(omp_get_num_threads());
   if (share.size() == team + 1) return {share[t], share[t + 1]};
-  const std::size_t tiles = share.back();
-  return {tiles * t / team, tiles * (t + 1) / team};
+  return {plan.tiles * t / team, plan.tiles * (t + 1) / team};
 }
 
 // f(i) for the particles of the calling thread's tiles.
 template <class F>
-void for_owned_particles(const std::vector<std::size_t>& share, std::size_t tile, std::size_t n, F&& f) {
-  const TileRange r = owned_tiles(share);
-  for (std::size_t i = r.first * tile, end = std::min(n, r.end * tile); i < end; ++i) f(i);
+void for_owned_particles(const TilePlan& plan, F&& f) {
+  const TileRange r = owned_tiles(plan);
+  for (std::size_t i = r.first * plan.tile, end = std::min(plan.n, r.end * plan.tile); i < end; ++i) f(i);
 }
 
 }  // namespace cf::dem
