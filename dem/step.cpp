@@ -203,21 +203,26 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
       load += cf.normal;
     }
   }
-  Slots slots{&p.wall_partner[i * max_wall_contacts], &p.wall_spring[i * max_wall_contacts], p.wall_used[i], {}};
-  for_each_wall(s.walls, walls_to_check(nl, s.walls, i), xi, ri, [&](const WallTouch& w) {
-    ContactGeometry g{w.normal, ri - w.distance, (vi - cross(ri * wi, w.normal)) - w.velocity, p.mass[i], ri};
-    V3* spring = slots.find(w.id);
-    if (!spring) return;
-    if (slots.fresh) g.first_step_fraction = first_step_fraction(g, m.dt);
-    const ContactForce c = contact_force(g, m.wall, *spring, m.dt);
-    f += c.force;
-    t += contact_torque(ri, w.normal, c.force);
-    if (w.id == wall_surface) base = c.force;
-    ++contacts;
-    load += c.normal;
-  });
-  if (slots.overflow) return false;
-  p.wall_used[i] = slots.compact();
+  // The walls: most particles have none near and held no wall slot at the last step; skipping
+  // their empty slots saved 4 % of the plane benchmark's instructions (callgrind).
+  const unsigned char walls = walls_to_check(nl, s.walls, i);
+  if (walls != 0 || p.wall_used[i] != 0) {
+    Slots slots{&p.wall_partner[i * max_wall_contacts], &p.wall_spring[i * max_wall_contacts], p.wall_used[i], {}};
+    for_each_wall(s.walls, walls, xi, ri, [&](const WallTouch& w) {
+      ContactGeometry g{w.normal, ri - w.distance, (vi - cross(ri * wi, w.normal)) - w.velocity, p.mass[i], ri};
+      V3* spring = slots.find(w.id);
+      if (!spring) return;
+      if (slots.fresh) g.first_step_fraction = first_step_fraction(g, m.dt);
+      const ContactForce c = contact_force(g, m.wall, *spring, m.dt);
+      f += c.force;
+      t += contact_torque(ri, w.normal, c.force);
+      if (w.id == wall_surface) base = c.force;
+      ++contacts;
+      load += c.normal;
+    });
+    if (slots.overflow) return false;
+    p.wall_used[i] = slots.compact();
+  }
   p.force[i] = f;
   p.torque[i] = t;
   p.contacts[i] = contacts;
@@ -259,26 +264,29 @@ void reverse_forces(System& s, std::size_t j, const RollingTable* kick) {
   Particles& p = s.p;
   const NeighbourList& nl = s.nl;
   if (!p.active[j]) return;
-  const SphereXR b = nl.sphere[j];
-  const double rj = b.r;
-  V3 f = p.force[j], t = p.torque[j];
-  int contacts = p.contacts[j];
-  double load = p.normal_load[j];
-  for (int q = nl.reverse_start[j]; q < nl.reverse_start[j + 1]; ++q) {
-    const auto place = static_cast<std::size_t>(q);
-    if (!nl.reverse_touching[place]) continue;
-    const V3 d = nl.sphere[static_cast<std::size_t>(nl.reverse_partner[place])].x - b.x;
-    add_partner_share(f, t, contacts, load, rj, (1.0 / std::sqrt(dot(d, d))) * d, nl.reverse_force[place]);
-  }
+  const int first = nl.reverse_start[j], last = nl.reverse_start[j + 1];
   const double alpha = s.model.local_damping;
-  if (alpha > 0.0) {
-    f = local_damping(f, p.star[j].velocity, alpha);
-    t = local_damping(t, p.star[j].omega, alpha);
+  if (first < last || alpha > 0.0) {  // else the sums of the rows stand as they are
+    const SphereXR b = nl.sphere[j];
+    const double rj = b.r;
+    V3 f = p.force[j], t = p.torque[j];
+    int contacts = p.contacts[j];
+    double load = p.normal_load[j];
+    for (int q = first; q < last; ++q) {
+      const auto place = static_cast<std::size_t>(q);
+      if (!nl.reverse_touching[place]) continue;
+      const V3 d = nl.sphere[static_cast<std::size_t>(nl.reverse_partner[place])].x - b.x;
+      add_partner_share(f, t, contacts, load, rj, (1.0 / std::sqrt(dot(d, d))) * d, nl.reverse_force[place]);
+    }
+    if (alpha > 0.0) {
+      f = local_damping(f, p.star[j].velocity, alpha);
+      t = local_damping(t, p.star[j].omega, alpha);
+    }
+    p.force[j] = f;
+    p.torque[j] = t;
+    p.contacts[j] = contacts;
+    p.normal_load[j] = load;
   }
-  p.force[j] = f;
-  p.torque[j] = t;
-  p.contacts[j] = contacts;
-  p.normal_load[j] = load;
   if (kick) final_kick(p, j, s.model, *kick);
 }
 

@@ -1,5 +1,5 @@
 // The contact law on two bodies: restitution and duration of head-on impacts (particle-
-// particle and particle-wall), friction on an inclined plane, the rolling constraint.
+// particle and particle-wall), friction on an inclined plane, the rolling constraint, local damping.
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
@@ -251,6 +251,23 @@ TEST(Rolling, TorqueModelSlowsButNeverReverses) {
   EXPECT_NEAR(s.p.omega[0].z, 1.0 - dw, 1e-3 * dw);
   for (int k = 0; k < 100; ++k) step(s);
   EXPECT_EQ(s.p.omega[0].z, 0.0);
+}
+
+// PFC local damping F_k - alpha |F_k| sign(v_k): a sphere falling freely (no contact, no
+// reverse row) feels (1 - alpha) m g once it moves, so v(t) = -(1 - alpha) g t. The first half
+// kick (v = 0: undamped) adds alpha g dt / 2, 1e-4 of v at t = 0.1 s; 1e-3 allows for it.
+TEST(LocalDamping, FreeFallAtOneMinusAlphaG) {
+  const Chute chute = plane_chute(0.0);
+  Model m = linear_model(0.75, 0.5);
+  m.local_damping = 0.3;
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.p.add({0.5, 0.0, 0.5}, r, density);
+  start(s);
+  while (s.time < 0.1) step(s);
+  const double expected = -(1.0 - m.local_damping) * 9.81 * s.time;
+  EXPECT_NEAR(s.p.velocity[0].z, expected, 1e-3 * std::abs(expected));
 }
 
 }  // namespace

@@ -172,6 +172,30 @@ TEST(Walls, CapHoldsThePackAndLiftsAway) {
     EXPECT_LT(norm(s.p.position[i] - to_v3(chute.cap_centre())), 0.02) << "particle " << i << " left the cap";
 }
 
+// The row pass skips the wall code of a particle with no wall near and no wall slot in use;
+// a particle that still holds a slot when its wall is switched off must lose it there.
+TEST(Walls, ASwitchedOffWallLeavesNoHistory) {
+  const Chute chute = plane_chute(15.0);
+  Model m = linear_model(0.3, std::tan(deg_to_rad(20.0)));
+  const double r = 0.0025;
+  m.dt = step_for(sphere_mass(r));
+  System s = make_system(chute, m);
+  s.walls.surface = true;
+  const double overlap = sphere_mass(r) * 9.81 * std::cos(deg_to_rad(15.0)) / k_n;
+  s.p.add(to_v3(chute.to_lab({1.0, 0.0, r - overlap})), r, density);
+  s.p.inv_inertia[0] = 0.0;
+  start(s);
+  for (int k = 0; k < 500; ++k) step(s);
+  // At rest on the incline: one surface slot whose spring holds m g sin(zeta) / k_s = 2e-7 m.
+  ASSERT_EQ(s.p.wall_used[0], 1);
+  EXPECT_EQ(s.p.wall_partner[0], wall_surface);
+  EXPECT_GT(norm(s.p.wall_spring[0]), 1e-7);
+  s.walls.surface = false;
+  step(s);
+  EXPECT_EQ(s.p.wall_used[0], 0);
+  EXPECT_EQ(s.p.wall_partner[0], no_partner);
+}
+
 // Particle B pressed against a fixed A, sliding across it, then sticking.
 System history_pair(bool rebuild_every_step, double& spring_len, bool& slid) {
   const Chute chute = plane_chute(0.0);
