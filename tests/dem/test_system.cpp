@@ -186,7 +186,7 @@ TEST(Walls, ASwitchedOffWallLeavesNoHistory) {
   s.p.inv_inertia[0] = 0.0;
   start(s);
   for (int k = 0; k < 500; ++k) step(s);
-  // At rest on the incline: one surface slot whose spring holds m g sin(zeta) / k_s = 2e-7 m.
+  // At rest on the incline: one surface slot whose spring holds m g sin(zeta) / k_s = 4e-7 m.
   ASSERT_EQ(s.p.wall_used[0], 1);
   EXPECT_EQ(s.p.wall_partner[0], wall_surface);
   EXPECT_GT(norm(s.p.wall_spring[0]), 1e-7);
