@@ -1,5 +1,6 @@
 // `chuteflow paired [CASE] --out DIR`: dem and sh at the same time, then compare and report
-// (app/paired.hpp). Prints the path of DIR/report.html.
+// (app/paired.hpp); with --closure the second SH run with the fitted closure. Prints the path of
+// DIR/report.html.
 #include "app/commands.hpp"
 #include "app/paired.hpp"
 
@@ -10,6 +11,7 @@ int run_paired(const CommonArgs& a) {
   req.case_path = a.case_path;
   req.overrides = a.overrides;
   req.dir = a.out_dir;
+  req.closure = a.closure;
   return paired_run(req, a.run_options());
 }
 

@@ -15,9 +15,11 @@ struct CommonArgs {
   std::vector<std::string> overrides;
   bool verbose = false;
   bool quiet = false;
-  bool resume = false;  // dem: continue from DIR/checkpoint.nc
-  bool force = false;   // paired, sweep: redo finished parts
-  std::string emit;     // sweep: "slurm" writes a job-array script instead of running
+  bool resume = false;                 // dem: continue from DIR/checkpoint.nc
+  bool force = false;                  // paired, sweep: redo finished parts
+  std::string emit;                    // sweep: "slurm" writes a job-array script instead of running
+  std::vector<std::string> fragments;  // --with: case fragments merged before --set (fragment_overrides)
+  bool closure = false;                // paired: a second SH run with the fitted closure
   RunOptions run_options() const;
 };
 
@@ -40,6 +42,8 @@ int run_compare(const CommonArgs& a, const CompareArgs& c);
 int run_report(const CommonArgs& a);  // a.out_dir is the run directory
 int run_paired(const CommonArgs& a);
 int run_sweep(const CommonArgs& a);  // a.case_path is the sweep file
+// `chuteflow closure DIR` (docs/closure.md).
+int run_closure(const CommonArgs& a, const std::string& dir);
 
 // Make DIR (and parents); InputError if it exists and is not a directory.
 void prepare_out_dir(const std::string& dir);

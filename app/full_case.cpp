@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <fstream>
+#include <sstream>
 
+#include "core/error.hpp"
 #include "core/section_reader.hpp"
+#include "core/toml_value.hpp"
 
 namespace cf::app {
 
@@ -81,6 +84,24 @@ Grid sh_grid(const FullCase& fc) {
   const auto& ch = fc.base.chute;
   return make_grid(ch.upper_length + ch.transition_length + ch.runout_length, ch.width,
                    static_cast<std::size_t>(fc.sh.cells_s), static_cast<std::size_t>(fc.sh.cells_y));
+}
+
+std::vector<std::string> fragment_overrides(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("--with {}: cannot read the file", file));
+  std::ostringstream text;
+  text << in.rdbuf();
+  const TomlValue v = parse_toml(text.str(), file);
+  std::vector<std::string> out;
+  for (const auto& [section, keys] : v.as_table()) {
+    if (!keys.is_table())
+      throw InputError(
+          fmt::format("--with {}: '{}' is not a section; a case fragment holds sections of keys such "
+                      "as [sh]",
+                      file, section));
+    for (const auto& [k, value] : keys.as_table()) out.push_back(fmt::format("{}.{}={}", section, k, toml_text(value)));
+  }
+  return out;
 }
 
 }  // namespace cf::app

@@ -38,4 +38,8 @@ double machine_memory();
 // The key tables of every section (core/keys.hpp), top level first, in the order of the docs.
 std::span<const KeyTable* const> key_tables();
 
+// The keys of a case fragment (TOML sections of keys, such as closure.toml's [sh]) as
+// `section.key=value` overrides (`--with FILE`); InputError naming the file.
+std::vector<std::string> fragment_overrides(const std::string& file);
+
 }  // namespace cf::app

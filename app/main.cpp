@@ -13,6 +13,7 @@
 #include <functional>
 
 #include "app/commands.hpp"
+#include "app/full_case.hpp"
 #include "chuteflow_version.hpp"
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
@@ -84,9 +85,17 @@ int main(int argc, char** argv) {
   };
   const char* case_help = "case file (TOML); default: the embedded case chiou40_P1_h80";
   auto on = [&](CLI::App* sub, std::function<int()> f) { sub->callback([&action, f] { action = f; }); };
+  auto with = [&](CLI::App* sub) {
+    sub->add_option("--with", args.fragments,
+                    "merge a case fragment (TOML sections of keys, e.g. closure.toml) over the case, before --set "
+                    "(repeatable)")
+        ->type_name("FILE")
+        ->allow_extra_args(false);
+  };
 
   auto* check = app.add_subcommand("check", "validate a case and print what follows from it");
   common(check, "CASE", case_help);
+  with(check);
   on(check, [&] { return run_check(args); });
 
   // Hidden (empty group): regenerates the key tables of docs/case-files.md (core/keys.hpp).
@@ -98,15 +107,18 @@ int main(int argc, char** argv) {
 
   auto* geometry = app.add_subcommand("geometry", "write DIR/geometry.nc (profile, curvature, dam mask)");
   common(geometry, "CASE", case_help);
+  with(geometry);
   on(geometry, [&] { return run_geometry(args); });
 
   auto* dem = app.add_subcommand("dem", "run the discrete-element simulation (DIR/dem.nc)");
   common(dem, "CASE", case_help);
+  with(dem);
   dem->add_flag("--resume", args.resume, "continue from DIR/checkpoint.nc");
   on(dem, [&] { return run_dem(args); });
 
   auto* sh = app.add_subcommand("sh", "run the Savage-Hutter simulation (DIR/sh.nc)");
   common(sh, "CASE", case_help);
+  with(sh);
   on(sh, [&] { return run_sh(args); });
 
   auto* compare = app.add_subcommand(
@@ -127,8 +139,19 @@ int main(int argc, char** argv) {
 
   auto* paired = app.add_subcommand("paired", "run dem and sh on one case, then compare and report");
   common(paired, "CASE", case_help);
+  with(paired);
   paired->add_flag("--force", args.force, "redo finished parts");
+  paired->add_flag("--closure", args.closure,
+                   "also fit the closure to the DEM (chuteflow closure) and run SH with it in DIR/closure/ (sh.nc, "
+                   "compare.nc); the report compares both SH runs");
   on(paired, [&] { return run_paired(args); });
+
+  std::string closure_dir;
+  auto* closure = app.add_subcommand(
+      "closure", "fit the Pouliquen-Forterre law, K and alpha to DIR/compare.nc's DEM (DIR/closure.toml, figures)");
+  common(closure, nullptr, nullptr);
+  closure->add_option("DIR", closure_dir, "run directory with compare.nc");
+  on(closure, [&] { return run_closure(args, closure_dir); });
 
   auto* sweep = app.add_subcommand("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)");
   common(sweep, "SWEEP", "sweep file (TOML): a base case and parameter lists");
@@ -162,6 +185,12 @@ int main(int argc, char** argv) {
       throw InputError(std::filesystem::is_directory(args.case_path)
                            ? fmt::format("{}: is a directory; expected a case file (TOML)", args.case_path)
                            : fmt::format("{}: no such file", args.case_path));
+    if (!args.fragments.empty()) {
+      std::vector<std::string> merged;
+      for (const auto& f : args.fragments)
+        for (auto& o : fragment_overrides(f)) merged.push_back(std::move(o));
+      args.overrides.insert(args.overrides.begin(), merged.begin(), merged.end());
+    }
     return finish(action());
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

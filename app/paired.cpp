@@ -192,6 +192,50 @@ std::vector<Child> start_solvers(const PairedPlan& plan, const PairedRequest& re
   return solvers;
 }
 
+// `compare` of DIR/dem.nc against `sh` into `out` (compare.nc), unless it is newer than both.
+int compare_stage(const PairedRequest& req, const RunOptions& o, const Case& c, const fs::path& sh, const fs::path& out,
+                  const char* label) {
+  if (!o.force && newer_or_same(out, req.dir / "dem.nc") && newer_or_same(out, sh)) {
+    o.log.info("{}: reusing {}", label, out.string());
+    return 0;
+  }
+  std::vector<std::string> argv = {self_exe().string(), "compare", "--dem",     (req.dir / "dem.nc").string(), "--sh",
+                                   sh.string(),         "--out",   out.string()};
+  for (const auto& s : compare_overrides(c)) argv.insert(argv.end(), {"--set", s});
+  if (o.log.verbosity == Verbosity::quiet) argv.push_back("-q");
+  o.log.info("{}: running", label);
+  return run_stage({spawn(label, argv)}, req.dir, o);
+}
+
+// --closure: DIR/closure.toml from DIR/compare.nc, SH with it in DIR/closure/, its comparison.
+int closure_stage(const PairedRequest& req, const RunOptions& o, const Case& c) {
+  const fs::path toml = req.dir / "closure.toml", sub = req.dir / "closure";
+  if (o.force || !newer_or_same(toml, req.dir / "compare.nc")) {
+    std::vector<std::string> argv = {self_exe().string(), "closure", req.dir.string()};
+    if (o.log.verbosity == Verbosity::quiet) argv.push_back("-q");
+    o.log.info("closure: fitting the Pouliquen-Forterre law to the DEM");
+    if (run_stage({spawn("closure", argv)}, req.dir, o) == exit_interrupted) return exit_interrupted;
+  } else {
+    o.log.info("closure: reusing {}", toml.string());
+  }
+  PairedRequest second = req;
+  second.dir = sub;
+  for (auto& s : fragment_overrides(toml.string())) second.overrides.push_back(std::move(s));
+  const FullCase fc = load_case(req.case_path, second.overrides);
+  ensure_run_dir(sub);
+  OutputState sh = inspect_output(sub / "sh.nc", Output::sh, parse_stamp(fc.base.resolved_text()), fc.base.raw,
+                                  fc.base.output.end_time);
+  require_complete_status(sh, sub / "sh.nc");
+  if (o.force || !sh.reusable() || !newer_or_same(sub / "sh.nc", toml)) {
+    o.log.info("sh_closure: running with {}, output in {}", toml.string(), (sub / "sh.log").string());
+    if (run_stage({spawn("sh_closure", solver_argv("sh", second, o), sub / "sh.log")}, req.dir, o) == exit_interrupted)
+      return exit_interrupted;
+  } else {
+    o.log.info("sh_closure: reusing {}", (sub / "sh.nc").string());
+  }
+  return compare_stage(req, o, c, sub / "sh.nc", sub / "compare.nc", "compare_closure");
+}
+
 }  // namespace
 
 void ensure_run_dir(const fs::path& dir) {
@@ -240,8 +284,10 @@ int paired_run(const PairedRequest& req, const RunOptions& o) {
   } else {
     log.info("compare: reusing {}", (req.dir / "compare.nc").string());
   }
+  if (req.closure && closure_stage(req, o, c) == exit_interrupted) return interrupted(req.dir, log);
+  const bool closure_newer = req.closure && !newer_or_same(req.dir / "report.html", req.dir / "closure" / "compare.nc");
   if (!req.report) return exit_ok;
-  if (plan.run_report || o.force || !inspect(req.dir, c).report_newer) {
+  if (closure_newer || plan.run_report || o.force || !inspect(req.dir, c).report_newer) {
     const double t0 = steady_seconds();
     const int rc = run_report_script("report", req.dir, log, o.stop_requested);
     if (rc == exit_interrupted) return interrupted(req.dir, log);

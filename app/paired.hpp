@@ -32,6 +32,9 @@ struct PairedRequest {
   bool report = true;
   bool sh_log = true;    // sh's output to DIR/sh.log (the DEM keeps the terminal)
   bool dem_log = false;  // dem's output to DIR/dem.log
+  // After compare: `closure DIR` (DIR/closure.toml), then SH with it in DIR/closure/ (sh.nc,
+  // sh.log) and its comparison with the DEM there (compare.nc); docs/closure.md.
+  bool closure = false;
 };
 
 // Make DIR (and parents); InputError naming DIR if it exists and is not a directory.

@@ -2,6 +2,7 @@
 
     /usr/bin/python3 scripts/report.py report DIR    # DIR/report.html + DIR/figures/*.png
     /usr/bin/python3 scripts/report.py summary DIR   # DIR/summary.html of a sweep
+    /usr/bin/python3 scripts/report.py closure DIR   # DIR/figures/closure_*.png (chuteflow closure)
     cd scripts && /usr/bin/python3 -m chuteflow_py report DIR     # the same
 
 `chuteflow report DIR` and `chuteflow paired` call this; run it by hand to redo or restyle the
@@ -17,6 +18,8 @@ import traceback
 import numpy as np
 from matplotlib.colors import ListedColormap
 
+from .closure import figures as closure_figures
+from .closure import sec_closure
 from .impact import sec_impact
 from .page import table, write_html
 from .plotting import dem_top, froude_cmap, map_axes, plt, pmesh, save
@@ -26,7 +29,8 @@ from .summary import summary
 
 EXPERIMENT_RETAINED = 0.175  # paper: 17.5 % of the released mass held by the 80 mm dam at P1, 40 deg
 SECTIONS = ["The case", "Particles and depth", "Froude number", "Discrepancy and breakdown",
-            "Centre-line profiles", "Velocity over depth", "Time series", "Deposits", "Impact on the dam", "Metrics"]
+            "Centre-line profiles", "Velocity over depth", "Time series", "Deposits", "Impact on the dam",
+            "Rheology or depth-averaging?", "Metrics"]
 
 
 def sec_case(run):
@@ -511,7 +515,7 @@ def sec_metrics(run):
 def report(d, quiet):
     run = Run(d)
     builders = [sec_case, sec_snapshots, sec_froude, sec_discrepancy, sec_centreline, sec_profiles,
-                sec_timeseries, sec_deposits, sec_impact, sec_metrics]
+                sec_timeseries, sec_deposits, sec_impact, sec_closure, sec_metrics]
     body = [f"<h1>chuteflow report: {html.escape(str(run.case.get('name', os.path.basename(os.path.abspath(d)))))}</h1>",
             f"<p>{html.escape(str(run.case.get('description', '')))}</p><nav>" +
             "".join(f"<a href='#s{i + 1}'>{i + 1}. {t}</a>" for i, t in enumerate(SECTIONS)) + "</nav>"]
@@ -536,13 +540,20 @@ def report(d, quiet):
 
 
 def main(argv):
-    if len(argv) < 3 or argv[1] not in ("report", "summary"):
+    if len(argv) < 3 or argv[1] not in ("report", "summary", "closure"):
         print(__doc__, file=sys.stderr)
         return 2
     d, quiet = argv[2], "--quiet" in argv[3:]
     if not os.path.isdir(d):
         print(f"error: {d}: not a directory", file=sys.stderr)
         return 2
+    if argv[1] == "closure":
+        try:
+            closure_figures(d)
+        except Missing as e:
+            print(f"error: the closure figures need {e}", file=sys.stderr)
+            return 2
+        return 0
     return report(d, quiet) if argv[1] == "report" else summary(d, quiet)
 
 

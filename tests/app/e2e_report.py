@@ -6,8 +6,8 @@ case, 200 particles, end time 0.3 s; a finished run there is reused, as paired r
 outputs) and the synthetic files of make_fixture.py (every variable present, the dam force of
 both models included). On each, after load, in the browser: the text has no "nan", "inf" or
 "None"; every table has a data row; every image decoded (naturalWidth > 0) and is not blank
-(its pixels, drawn to a canvas, take more than one value); the section headings are the ten
-sections in order. A screenshot of the first screen of each page goes next to RUN_DIR.
+(its pixels, drawn to a canvas, take more than one value); the section headings are the eleven
+sections in order; the fixture's section 10 (the closure) has its table of both SH runs. A screenshot of the first screen of each page goes next to RUN_DIR.
 
 usage: e2e_report.py CHUTEFLOW_EXE CHROMIUM_EXE RUN_DIR
 """
@@ -22,7 +22,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 SECTIONS = ["1. The case", "2. Particles and depth", "3. Froude number", "4. Discrepancy and breakdown",
             "5. Centre-line profiles", "6. Velocity over depth", "7. Time series", "8. Deposits",
-            "9. Impact on the dam", "10. Metrics"]
+            "9. Impact on the dam", "10. Rheology or depth-averaging?", "11. Metrics"]
 # The default case, short: 200 particles settle in about a minute; 0.3 s of flow reaches the dam.
 SHORT_RUN = ["--set", "output.end_time=0.3", "--set", "release.particles=200"]
 BAD_WORDS = re.compile(r"\b(nan|NaN|inf|Inf|None)\b")
@@ -114,6 +114,11 @@ def main():
         for report, shot in ((os.path.join(run, "report.html"), run + "_report.png"),
                              (os.path.join(fixture, "report.html"), run + "_fixture.png")):
             fails += [f"{report}: {f}" for f in check_page(report, chromium, work, shot)]
+        with open(os.path.join(fixture, "report.html"), encoding="utf-8") as f:
+            page = f.read()
+        for want in ("SH, fitted closure", "What the closure does not remove", "closure_mu_h", "closure_mu_fr"):
+            if want not in page:
+                fails.append(f"{fixture}/report.html: section 10 lacks {want!r}")
         for f in fails:
             print("FAIL", f)
         return 1 if fails else 0

@@ -4,11 +4,15 @@
 The fields are made up (a Gaussian heap sliding down a 40 degree chute), not physics.
 
 usage: make_fixture.py DIR [--without FILE ...] [--drop VAR ...] [--end-time T] [--seed N]
+(and the closure's files: DIR/closure.nc and DIR/closure/{sh.nc,compare.nc}, the second SH run;
+--without closure leaves them out)
 (--drop dem.dam_force_s / sh.dam_force_s drops the dam force of one file: as before the solvers
 wrote it)
 """
 import argparse
+import math
 import os
+import shutil
 
 import numpy as np
 from netCDF4 import Dataset
@@ -198,6 +202,46 @@ def write(d, args):
                 var(ds, "profile_density", ("time", "station", "layer"), "kg m-3", "DEM bulk density")[:] = 1700 + 0 * pu
 
 
+def write_closure(d, rng):
+    """closure.nc (the fit's samples and results, core/netcdf_closure.hpp) and closure/ with the second SH
+    run: sh.nc and compare.nc of the fixture with a smaller depth error and dam force."""
+    n = 400
+    h = rng.uniform(0.01, 0.05, n)
+    fr = rng.uniform(0.2, 3.0, n)
+    moving = (np.arange(n) % 4 != 0).astype(float)
+    t1, t2, beta, L, gamma = math.tan(math.radians(21.0)), math.tan(math.radians(33.0)), 0.136, 0.003, 0.77
+    law = np.where(moving > 0, t1 + (t2 - t1) / (beta * h / (L * (fr + gamma)) + 1), t1 + (t2 - t1) / (1 + h / L))
+    mu = law + 0.03 * rng.standard_normal(n)
+    with Dataset(os.path.join(d, "closure.nc"), "w") as ds:
+        attrs(ds, "chuteflow closure", 2.0)
+        ds.createDimension("sample", n)
+        for name, val, un in (("sample_h", h, "m"), ("sample_froude", fr, "1"), ("sample_mu_eff", mu, "1"),
+                              ("sample_weight", 1000 * h, "kg m-2"), ("sample_moving", moving, "1"),
+                              ("sample_mu_law", law, "1")):
+            var(ds, name, ("sample",), un, name, "f4")[:] = val
+        for name, val, un in (("pouliquen_delta1_deg", 21.0, "degree"), ("pouliquen_delta2_deg", 33.0, "degree"),
+                              ("pouliquen_beta", beta, "1"), ("pouliquen_L", L, "m"), ("pouliquen_gamma", gamma, "1"),
+                              ("rms_law", 0.03, "1"), ("mu_constant", 0.5, "1"), ("rms_constant", 0.06, "1"),
+                              ("loss_scale", 0.03, "1"), ("k_extension", 0.8, "1"), ("k_compression", 2.1, "1"),
+                              ("k_active", 0.5, "1"), ("k_passive", 3.2, "1"), ("alpha_mean", 1.05, "1"),
+                              ("pressure_ratio_mean", 0.97, "1"), ("min_depth", 0.01, "m"),
+                              ("h_stop_incline", float("nan"), "m")):
+            var(ds, name, (), un, name)[...] = val
+    sub = os.path.join(d, "closure")
+    os.makedirs(sub, exist_ok=True)
+    for f in ("sh.nc", "compare.nc"):
+        if os.path.exists(os.path.join(d, f)):
+            shutil.copy(os.path.join(d, f), os.path.join(sub, f))
+    if os.path.exists(os.path.join(sub, "compare.nc")):
+        with Dataset(os.path.join(sub, "compare.nc"), "a") as ds:
+            ds["l1_h"][:] = 0.7 * ds["l1_h"][:]
+            ds.runout_sh = 1.73
+    if os.path.exists(os.path.join(sub, "sh.nc")):
+        with Dataset(os.path.join(sub, "sh.nc"), "a") as ds:
+            if "dam_force_s" in ds.variables:
+                ds["dam_force_s"][:] = 1.1 * ds["dam_force_s"][:]
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("dir")
@@ -208,6 +252,8 @@ def main():
     args = p.parse_args()
     os.makedirs(args.dir, exist_ok=True)
     write(args.dir, args)
+    if "closure" not in args.without:
+        write_closure(args.dir, np.random.default_rng(args.seed))
 
 
 if __name__ == "__main__":

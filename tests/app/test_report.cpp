@@ -1,5 +1,5 @@
 // `chuteflow report` on small synthetic files with the contract names (make_fixture.py):
-// ten sections and every figure; missing files or variables give sections that say so.
+// eleven sections and every figure; missing files or variables give sections that say so.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -51,16 +51,16 @@ int count(const std::string& text, const std::string& what) {
 
 }  // namespace
 
-TEST(Report, TenSectionsWithEmbeddedFigures) {
+TEST(Report, ElevenSectionsWithEmbeddedFigures) {
   const fs::path d = fixture("full");
   const Result r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("report.html"), std::string::npos);
   const std::string html = read(d / "report.html");
-  EXPECT_EQ(count(html, "<h2>"), 10);
+  EXPECT_EQ(count(html, "<h2>"), 11);
   for (const char* s : {"1. The case", "2. Particles and depth", "3. Froude number", "4. Discrepancy and breakdown",
                         "5. Centre-line profiles", "6. Velocity over depth", "7. Time series", "8. Deposits",
-                        "9. Impact on the dam", "10. Metrics"})
+                        "9. Impact on the dam", "10. Rheology or depth-averaging?", "11. Metrics"})
     EXPECT_NE(html.find(s), std::string::npos) << s;
   // Self-contained: every figure embedded, and the same figures as files.
   int pngs = 0;
@@ -84,19 +84,19 @@ TEST(Report, MissingFilesAndVariablesGiveSectionsThatSaySo) {
   Result r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::string html = read(d / "report.html");
-  EXPECT_EQ(count(html, "<h2>"), 10);
+  EXPECT_EQ(count(html, "<h2>"), 11);
   EXPECT_NE(html.find("Not found in"), std::string::npos);
   EXPECT_NE(html.find("dem.nc"), std::string::npos);
   EXPECT_NE(html.find("profile_u in compare.nc"), std::string::npos);
   EXPECT_NE(html.find("breakdown in compare.nc"), std::string::npos);
   EXPECT_NE(html.find("sh.nc has no dam_force_s"), std::string::npos);  // until the SH writes it
-  // An empty directory still gives the ten sections, each saying what it needs.
+  // An empty directory still gives the eleven sections, each saying what it needs.
   const fs::path e = d / "empty";
   fs::create_directories(e);
   r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());
   ASSERT_EQ(r.code, 0) << r.out;
   html = read(e / "report.html");
-  EXPECT_EQ(count(html, "<h2>"), 10);
+  EXPECT_EQ(count(html, "<h2>"), 11);
   EXPECT_GE(count(html, "is missing"), 9);
   // Not a directory: exit 2.
   EXPECT_EQ(shell(std::string(CHUTEFLOW_EXE) + " report " + (d / "sh.nc").string()).code, 2);
