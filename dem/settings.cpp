@@ -101,7 +101,7 @@ constexpr KeySpec keys[] = {
      .type = choice,
      .choices = engines,
      .meaning = "the flowing phase on our engine, or on LAMMPS with MPI after our settling (docs/scale-out.md)",
-     .allowed_doc = "\"lammps\": rolling \"free\", contact \"linear\", local_damping 0, rolling_resistance \"none\""},
+     .allowed_doc = "\"lammps\": rolling \"free\", contact \"linear\", local_damping 0, rolling_damping 0"},
     {.name = "ranks",
      .type = integer,
      .number = 1.0,
@@ -196,10 +196,10 @@ Settings read_settings(Case& c) {
     if (s.contact != ContactLaws::index<LinearLaw>)
       r.fail("contact", "engine = \"lammps\" maps the linear law only; use contact = \"linear\"");
     if (s.local_damping > 0) r.fail("local_damping", "engine = \"lammps\" has no local damping; use 0");
-    if (s.rolling_resistance != RollingResistances::index<NoRollingResistance>)
-      r.fail("rolling_resistance",
-             "engine = \"lammps\" does not map the epsd rolling resistance onto `rolling sds` "
-             "yet; use rolling_resistance = \"none\"");
+    if (s.rolling_resistance != RollingResistances::index<NoRollingResistance> && s.rolling_damping > 0)
+      r.fail("rolling_damping",
+             "engine = \"lammps\" maps the epsd rolling resistance onto `rolling sds` without its dashpot "
+             "(one gamma_roll cannot hold each pair's 2 eta_r sqrt(I_r k_r)); use rolling_damping = 0");
   }
   s.neighbour_skin = r.real("neighbour_skin", 0.5 * c.material.diameter_min);
   s.settle_energy = r.real("settle_energy");

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
+#include "dem/models.hpp"
 
 namespace cf::dem::lammps {
 
@@ -103,10 +104,19 @@ std::string input_script(const Case& c, const Settings& st, const System& s, con
   const double e_tsuji = tsuji_restitution(pp.normal_damping_ratio);
   const double x_gamma = pp.shear_damping_ratio * std::sqrt(pp.shear_stiffness) /
                          (pp.normal_damping_ratio * std::sqrt(pp.normal_stiffness));
+  // EPSD (docs/physics.md §6) is `rolling sds k_roll gamma_roll mu_roll` with the rolling
+  // displacement R* theta x n: M = -k_roll R*^2 theta, so k_roll = k_r / R*^2 = 2.25 k_n mu_r^2
+  // (one value for every pair and wall, as k_r ∝ R*^2) and mu_roll = mu_r. The dashpot C_r =
+  // 2 eta_r sqrt(I_r k_r) depends on each pair's inertia, which one gamma_roll cannot express:
+  // the settings refuse rolling_damping > 0 with this engine.
+  const bool epsd = m.rolling_resistance == RollingResistances::index<EpsdRollingResistance>;
   auto law = [&](double mu) {
-    return fmt::format(
-        "hooke {:.17g} {:.17g} tangential linear_history {:.17g} {:.17g} {:.17g} damping tsuji limit_damping",
-        pp.normal_stiffness, e_tsuji, pp.shear_stiffness, x_gamma, mu);
+    std::string l = fmt::format("hooke {:.17g} {:.17g} tangential linear_history {:.17g} {:.17g} {:.17g}",
+                                pp.normal_stiffness, e_tsuji, pp.shear_stiffness, x_gamma, mu);
+    if (epsd)
+      l += fmt::format(" rolling sds {:.17g} 0 {:.17g}",
+                       2.25 * pp.normal_stiffness * pp.rolling_friction * pp.rolling_friction, pp.rolling_friction);
+    return l + " damping tsuji limit_damping";
   };
   const auto q = [](const fs::path& p) { return fmt::format("\"{}\"", p.string()); };
   std::string o = fmt::format(

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -81,21 +82,23 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-TEST(Lammps, BothEnginesWriteOneContractAndMoveTheCapAlike) {
-  if (!have_lammps()) GTEST_SKIP() << "lmp not installed";
-  const fs::path ours = fresh_dir("ours"), theirs = fresh_dir("lammps");
-  const auto a = test::run_cli("dem --out " + ours.string() + small + " -q");
-  ASSERT_EQ(a.code, 0) << a.out;
+// Centre-of-mass travel along s of the small cap on both engines from the same grains (ours,
+// LAMMPS), with the contracts of the two dem.nc files compared.
+struct Travel {
+  double ours = 0, lammps = 0;
+};
+
+Travel travel_on_both(const std::string& name, const std::string& keys) {
+  const fs::path ours = fresh_dir(name + "_ours"), theirs = fresh_dir(name + "_lammps");
+  const auto a = test::run_cli("dem --out " + ours.string() + small + keys + " -q");
+  EXPECT_EQ(a.code, 0) << a.out;
   fs::copy_file(ours / "settled.nc", theirs / "settled.nc");  // the same grains (settled_key ignores the engine)
-  const auto b = test::run_cli("dem --out " + theirs.string() + small + " --set dem.engine=lammps -q");
-  ASSERT_EQ(b.code, 0) << b.out;
+  const auto b = test::run_cli("dem --out " + theirs.string() + small + keys + " --set dem.engine=lammps -q");
+  EXPECT_EQ(b.code, 0) << b.out;
+  if (a.code != 0 || b.code != 0) return {};
   const auto ca = contract(ours / "dem.nc"), cb = contract(theirs / "dem.nc");
   EXPECT_EQ(ca, cb);
   EXPECT_EQ(ca.count("front_s"), 1u);
-  // Centre-of-mass travel along s over 0.04 s (about 4 mm: the pack slumps as one body).
-  // Tolerance 2 % (measured: 0.1 %): the two laws differ only in the first-step dashpot fraction
-  // and the spring after a slip (dem/lammps/input.hpp); an incline off by 1 degree changes the
-  // driving g (sin zeta - mu cos zeta) by more than 2 %, a missing wall or wrong unit by far more.
   const nc::Reader ra(ours / "dem.nc");
   const double s0 = [&] {
     const std::size_t n = ra.dim("particle");
@@ -105,11 +108,38 @@ TEST(Lammps, BothEnginesWriteOneContractAndMoveTheCapAlike) {
     for (std::size_t i = 0; i < n; ++i) sum += m[i] * s[i], mass += m[i];
     return sum / mass;
   }();
-  const double da = mean_s(ours / "dem.nc") - s0, db = mean_s(theirs / "dem.nc") - s0;
-  EXPECT_GT(da, 1e-3);
-  EXPECT_NEAR(db / da, 1.0, 0.02) << "ours " << da << " m, LAMMPS " << db << " m";
+  const Travel t{mean_s(ours / "dem.nc") - s0, mean_s(theirs / "dem.nc") - s0};
   fs::remove_all(ours);
   fs::remove_all(theirs);
+  return t;
+}
+
+// Centre-of-mass travel along s over 0.04 s (about 4 mm: the pack slumps as one body).
+// Tolerance 2 % (measured: 0.1 %): the two laws differ only in the first-step dashpot fraction
+// and the spring after a slip (dem/lammps/input.hpp); an incline off by 1 degree changes the
+// driving g (sin zeta - mu cos zeta) by more than 2 %, a missing wall or wrong unit by far more.
+TEST(Lammps, BothEnginesWriteOneContractAndMoveTheCapAlike) {
+  if (!have_lammps()) GTEST_SKIP() << "lmp not installed";
+  const Travel t = travel_on_both("free", "");
+  EXPECT_GT(t.ours, 1e-3);
+  EXPECT_NEAR(t.lammps / t.ours, 1.0, 0.02) << "ours " << t.ours << " m, LAMMPS " << t.lammps << " m";
+}
+
+// The EPSD rolling resistance (docs/physics.md §6) as `rolling sds` (dem/lammps/input.cpp):
+// with mu_r = 0.3 the slumping cap travels less than with free rotation on each engine, and the
+// two engines agree within the same 2 % (measured: 0.15 %).
+TEST(Lammps, TheEpsdRollingResistanceMapsOntoRollingSds) {
+  if (!have_lammps()) GTEST_SKIP() << "lmp not installed";
+  const Travel free = travel_on_both("free_ref", "");
+  const Travel epsd = travel_on_both("epsd", " --set dem.rolling_resistance=epsd --set dem.rolling_friction=0.3");
+  std::printf("travel over 0.04 s: free ours %.6f m, LAMMPS %.6f m; epsd ours %.6f m, LAMMPS %.6f m\n", free.ours,
+              free.lammps, epsd.ours, epsd.lammps);
+  EXPECT_GT(epsd.ours, 1e-3);
+  // Measured: epsd travels 0.74 of free on both engines; an unmapped rolling resistance would
+  // leave LAMMPS at 1.0 of free (and outside the 2 % below).
+  EXPECT_LT(epsd.ours, 0.9 * free.ours);
+  EXPECT_LT(epsd.lammps, 0.9 * free.lammps);
+  EXPECT_NEAR(epsd.lammps / epsd.ours, 1.0, 0.02) << "ours " << epsd.ours << " m, LAMMPS " << epsd.lammps << " m";
 }
 
 TEST(Lammps, TwoRanksRun) {
@@ -127,6 +157,15 @@ TEST(Lammps, TheRollingConstraintIsRefusedNamingTheKey) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("rolling"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("free"), std::string::npos) << r.out;
+}
+
+// One gamma_roll cannot hold each pair's rolling dashpot 2 eta_r sqrt(I_r k_r): refused.
+TEST(Lammps, TheRollingDashpotIsRefusedNamingTheKey) {
+  const auto r = test::run_cli(
+      "check --set dem.engine=lammps --set dem.rolling=free --set dem.rolling_resistance=epsd "
+      "--set dem.rolling_friction=0.2 --set dem.rolling_damping=0.3");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("rolling_damping"), std::string::npos) << r.out;
 }
 
 }  // namespace
