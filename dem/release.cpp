@@ -59,6 +59,7 @@ Model make_model(const Case& c, const Settings& s) {
   m.rolling = s.rolling;
   m.rolling_exponent = s.rolling_exponent;
   m.retarding_time = s.retarding_time;
+  m.spin_before_kick = s.spin_before_kick;
   m.rolling_resistance = s.rolling_resistance;
   m.local_damping = s.local_damping;
   m.dt = automatic_time_step(c.material, s);

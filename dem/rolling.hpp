@@ -1,9 +1,9 @@
 #pragma once
 // Rolling models of the DEM (docs/physics.md §2, §6; docs/dem.md "Sub-models"), two kinds that
 // combine (dem/models.hpp lists both):
-//  - a spin model (`dem.rolling`) acts on each particle's angular velocity in the phase after
-//    the second half kick: `prepare(params)` once per pass, then `after_kick(omega, contacts,
-//    rolling_load, inv_inertia, params, prepared)` (rolling_load is summed only if the model says
+//  - a spin model (`dem.rolling`) acts on each particle's angular velocity once per step, after
+//    the second half kick (or before it, dem.spin_phase): `prepare(params)` once per pass, then `spin_phase(omega,
+//    contacts, rolling_load, inv_inertia, params, prepared)` (rolling_load is summed only if the model says
 //    `uses_rolling_load`); `describe(params)` is its line in `check`;
 //  - a rolling resistance (`dem.rolling_resistance`) is a torque of each contact, evaluated with
 //    the contact force in the pair and wall passes: `torque(geometry, params, force, history, dt)`
@@ -24,6 +24,7 @@ struct SpinParams {
   double retarding_time = 0.01;  // lambda of (P8), s
   double friction = 0.0;         // mu_r, dimensionless
   double dt = 0.0;               // s
+  bool before_kick = false;      // the spin phase before the second half kick (dem.spin_phase)
 };
 
 struct FreeRolling {
@@ -31,7 +32,7 @@ struct FreeRolling {
   static constexpr bool uses_rolling_load = false;  // needs the sum of R* F_n
   struct Prepared {};
   static Prepared prepare(const SpinParams&) { return {}; }
-  static void after_kick(V3&, int, double, double, const SpinParams&, const Prepared&) {}
+  static void spin_phase(V3&, int, double, double, const SpinParams&, const Prepared&) {}
   static std::string describe(const SpinParams&) { return "free"; }
 };
 

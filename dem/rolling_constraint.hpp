@@ -1,5 +1,6 @@
 #pragma once
-// The paper's rolling constraint (docs/physics.md §2; (P7, P8)), after the second half kick:
+// The paper's rolling constraint (docs/physics.md §2; (P7, P8)), after the second half kick
+// (or before it, dem.spin_phase):
 //   omega <- k_lambda^(dt / lambda) omega,  k_lambda = 1 / (1 + c^n),  1 without contacts,
 // c the particle's contacts (particles and walls). A viscous drag on the spin: no static
 // rolling resistance (a sphere on a slope rolls at a terminal speed).
@@ -35,7 +36,7 @@ struct ConstraintRolling {
   static std::string describe(const SpinParams& m) {
     return fmt::format("constraint (P7, P8): n = {}, lambda = {} s", m.exponent, m.retarding_time);
   }
-  static void after_kick(V3& omega, int contacts, double, double, const SpinParams& m, const Prepared& t) {
+  static void spin_phase(V3& omega, int contacts, double, double, const SpinParams& m, const Prepared& t) {
     omega = (contacts < Prepared::size ? t.factor[contacts]
                                        : rolling_factor(contacts, m.exponent, m.dt, m.retarding_time)) *
             omega;

@@ -23,7 +23,7 @@ struct TorqueRolling {
   static std::string describe(const SpinParams& m) {
     return fmt::format("rolling torque (P9): M = -mu_r sum(R* F_n), mu_r = {}", m.friction);
   }
-  static void after_kick(V3& omega, int, double rolling_load, double inv_inertia, const SpinParams& m,
+  static void spin_phase(V3& omega, int, double rolling_load, double inv_inertia, const SpinParams& m,
                          const Prepared&) {
     const double w = norm(omega);
     if (w == 0.0) return;

@@ -16,6 +16,7 @@ using enum KeyType;
 
 constexpr std::string_view restitution_models[] = {"exact", "paper"};
 constexpr std::string_view engines[] = {"chuteflow", "lammps"};
+constexpr std::string_view spin_phases[] = {"after_kick", "before_kick"};
 
 // docs/physics.md §2; paper §3 and §4.
 constexpr KeySpec keys[] = {
@@ -73,6 +74,11 @@ constexpr KeySpec keys[] = {
      .unit = "s",
      .range = Range::open_closed(0.0, 1e3),
      .meaning = "lambda of (P8)"},
+    {.name = "spin_phase",
+     .type = choice,
+     .choices = spin_phases,
+     .meaning = "the rolling model's spin phase (the constraint (P8) or the torque (P9)) after the second half "
+                "kick, or before it (on the spin of the last half step)"},
     {.name = "rolling_friction",
      .range = Range::closed(0.0, 1.0),
      .meaning = "mu_r, dimensionless: the largest rolling torque of a contact is mu_r R* F_n, for rolling = "
@@ -165,6 +171,7 @@ Settings read_settings(Case& c) {
   s.rolling = SpinModels::find(r.choice("rolling"));
   s.rolling_exponent = r.real("rolling_exponent");
   s.retarding_time = r.real("retarding_time");
+  s.spin_before_kick = r.choice("spin_phase") == "before_kick";
   s.rolling_friction = r.real("rolling_friction");
   s.rolling_resistance = RollingResistances::find(r.choice("rolling_resistance"));
   s.rolling_damping = r.real("rolling_damping");
@@ -317,7 +324,8 @@ std::vector<DerivedLine> describe(const Case& c, const Settings& s) {
                               c.material.internal_friction_deg, std::tan(deg_to_rad(c.material.internal_friction_deg)),
                               c.material.basal_friction_deg, std::tan(deg_to_rad(c.material.basal_friction_deg))));
   add("rotation", SpinModels::visit(s.rolling, [&](auto model) {
-        return decltype(model)::describe({s.rolling_exponent, s.retarding_time, s.rolling_friction, 0.0});
+        return decltype(model)::describe(
+            {s.rolling_exponent, s.retarding_time, s.rolling_friction, 0.0, s.spin_before_kick});
       }));
   add("rolling resistance", RollingResistances::visit(s.rolling_resistance, [&](auto model) {
         return decltype(model)::describe(contact_params(s));

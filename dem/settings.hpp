@@ -28,6 +28,7 @@ struct Settings {
   std::size_t rolling = SpinModels::index<ConstraintRolling>;  // in SpinModels (dem/models.hpp)
   double rolling_exponent = 0.75;                              // n of (P7)
   double retarding_time = 0.01;                                // lambda of (P8), s
+  bool spin_before_kick = false;                               // dem.spin_phase = "before_kick"
   double rolling_friction = 0.0;                               // mu_r, dimensionless: torque model (P9) and EPSD
   std::size_t rolling_resistance = RollingResistances::index<NoRollingResistance>;  // in RollingResistances
   double rolling_damping = 0.0;                                                     // eta_r of the EPSD rolling dashpot

@@ -196,16 +196,18 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
 }
 
 SpinParams spin_params(const Model& m) {
-  return {m.rolling_exponent, m.retarding_time, m.particle.rolling_friction, m.dt};
+  return {m.rolling_exponent, m.retarding_time, m.particle.rolling_friction, m.dt, m.spin_before_kick};
 }
 
-// The second half kick of particle i, then the spin model's phase.
+// The second half kick of particle i, and the spin model's phase after it (or, with
+// dem.spin_phase = "before_kick", on the spin of the half step before it).
 template <class Spin>
 void final_kick(Particles& p, std::size_t i, const SpinParams& m, const typename Spin::Prepared& prepared) {
   const double h = 0.5 * m.dt;
+  if (m.before_kick) Spin::spin_phase(p.omega[i], p.contacts[i], p.rolling_load[i], p.inv_inertia[i], m, prepared);
   p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
   p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-  Spin::after_kick(p.omega[i], p.contacts[i], p.rolling_load[i], p.inv_inertia[i], m, prepared);
+  if (!m.before_kick) Spin::spin_phase(p.omega[i], p.contacts[i], p.rolling_load[i], p.inv_inertia[i], m, prepared);
 }
 
 // Particle j's share of the pairs (i, j), i < j, in increasing i: -F and the torque of F at

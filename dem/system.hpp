@@ -169,6 +169,7 @@ struct Model {
   std::size_t rolling_resistance = RollingResistances::index<NoRollingResistance>;  // dem.rolling_resistance
   double rolling_exponent = 0.75;                                                   // n (P7)
   double retarding_time = 0.01;                                                     // lambda (P8), s
+  bool spin_before_kick = false;                                                    // dem.spin_phase
   double local_damping = 0.0;
   double dt = 3e-5;
 };
