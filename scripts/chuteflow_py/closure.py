@@ -152,6 +152,17 @@ def comparison(run, second):
     return out
 
 
+def _closer(c, key):
+    """'closer to' / 'farther from' the DEM: the fitted closure's value against the case friction's."""
+    dem, a, b = c[key][1:]
+    if not all(finite(x) for x in (dem, a, b)):
+        return None
+    da, db = abs(a - dem), abs(b - dem)
+    if abs(da - db) <= 1e-6 * max(abs(dem), abs(a), abs(b), 1e-12):
+        return "as close to"
+    return "closer to" if db < da else "farther from"
+
+
 def verdict(c):
     """The sentence on what the closure removes and what it does not, with the numbers."""
     l1c, l1s = c["L1(h), mean over the records"][2:]
@@ -160,13 +171,24 @@ def verdict(c):
     if not all(finite(x) for x in (l1c, l1s, nc, ns)):
         return "<p class=missing>The verdict needs L1(h) and the breakdown fraction of both SH runs.</p>"
     removed = 100 * (l1c - l1s) / l1c if l1c > 0 else float("nan")
+    parts = []
+    for key, what, unit in (("retained mass, final", "the retained mass", "kg"),
+                            ("force on the dam along s, peak", "the peak force on the dam", "N"),
+                            ("run-out: largest s of a wetted cell, final", "the run-out", "m")):
+        way = _closer(c, key)
+        if way:
+            dem, a, b = c[key][1:]
+            than = "as with" if way == "as close to" else "than with"
+            parts.append(f"{what} {fmt(b)} {unit} is {way} the DEM's {fmt(dem)} {unit} {than} the case "
+                         f"friction ({fmt(a)} {unit})")
+    others = ("; " + "; ".join(parts)) if parts else ""
     return (f"<p><b>What the closure does not remove.</b> With the friction law fitted to the DEM's own basal "
-            f"friction, the mean L1(h) goes from {l1c:.3f} to {l1s:.3f} ({fmt(removed)} % of it removed) and L1(u) "
-            f"from {fmt(u_c)} to {fmt(u_s)}; the mean breakdown fraction near the dam stays at {ns:.2f} "
-            f"(case friction {nc:.2f}). The L1(h) of {l1s:.3f} that remains with the grains' own rheology is the "
+            f"friction, the mean L1(h) goes from {fmt(l1c)} to {fmt(l1s)} ({fmt(removed)} % of it removed) and L1(u) "
+            f"from {fmt(u_c)} to {fmt(u_s)}; the mean breakdown fraction near the dam is {ns:.2f} (case friction "
+            f"{nc:.2f}){others}. The L1(h) of {fmt(l1s)} that remains with the grains' own rheology is the "
             f"depth-averaging error: a velocity profile that is not a plug (alpha), a non-hydrostatic basal "
-            f"pressure (Pi) and an earth-pressure ratio K that the Savage–Hutter K_act/K_pass do not give, "
-            f"none of which a basal friction law can change.</p>")
+            f"pressure (Pi), an earth-pressure ratio K that the Savage–Hutter K_act/K_pass do not give and the "
+            f"dead zone under the moving layer, none of which a basal friction law can change.</p>")
 
 
 def sec_closure(run):

@@ -225,7 +225,7 @@ def write_closure(d, rng):
                               ("loss_scale", 0.03, "1"), ("k_extension", 0.8, "1"), ("k_compression", 2.1, "1"),
                               ("k_active", 0.5, "1"), ("k_passive", 3.2, "1"), ("alpha_mean", 1.05, "1"),
                               ("pressure_ratio_mean", 0.97, "1"), ("min_depth", 0.01, "m"),
-                              ("h_stop_incline", float("nan"), "m")):
+                              ("h_stop_incline", float("nan"), "m"), ("beta_fixed", 0.0, "1")):
             var(ds, name, (), un, name)[...] = val
     sub = os.path.join(d, "closure")
     os.makedirs(sub, exist_ok=True)

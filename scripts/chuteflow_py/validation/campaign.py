@@ -45,8 +45,8 @@ P1, P2 = 0.65, 0.81
 
 
 def plan(out, smoke):
-    """The steps in order. Each: name, kind (sweep/paired), source file, dir, overrides, and
-    `seed` (where finished DEM outputs may be taken from)."""
+    """The steps in order. Each: name, kind (sweep/paired), source file, dir, overrides,
+    `seed` (where finished DEM outputs may be taken from) and `closure` (paired --closure)."""
     mode = SMOKE if smoke else FULL
     c = mode["common"]
     main = [f"output.end_time={mode['end_main']}"] + c
@@ -58,12 +58,15 @@ def plan(out, smoke):
         dict(name="calibration", kind="sweep", src=sw("calibration_40P1.toml"), frozen=False,
              set=main + [stations(P1)]),
         dict(name="case1_40P1_h80", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"), frozen=True,
-             set=main + [stations(P1)], seed="calibration"),
+             set=main + [stations(P1)], seed="calibration", closure=not smoke),
         dict(name="case1_40P1_h80_topography", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"),
              frozen=True, set=main + [stations(P1)] + topo, seed="case1_40P1_h80"),
         dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=dams + [stations(P2)]),
         dict(name="dams_45P2_topography", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True,
              set=dams + [stations(P2)] + topo, seed="dams_45P2"),
+        # The closure fitted to the DEM at 45 degrees (docs/closure.md); the smoke runs are too small to fit.
+        *([dict(name="closure_45P2_h80", kind="paired", src=os.path.join(CASES, "chiou45_P2_h80.toml"), frozen=True,
+                set=dams + [stations(P2)], closure=True)] if not smoke else []),
         dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
              set=sens + [stations(P1)]),

@@ -10,6 +10,7 @@ import time
 import tomllib
 
 from . import doc_sections as s2
+from .doc_closure import section7
 from . import figures as vf
 from . import measure as vm
 from ..rundata import Missing
@@ -338,7 +339,7 @@ def write(out, doc_dir, smoke=False, steps=None, frozen=None, failed=()):
     vf.FIG_DIR = os.path.join(doc_dir, "validation")
     c = Ctx(out, frozen, smoke)
     body = []
-    for f in (section1, section2, s2.section3, s2.section4, s2.section5, s2.section6):
+    for f in (section1, section2, s2.section3, s2.section4, s2.section5, s2.section6, section7):
         try:
             body += f(c)
         except (Missing, KeyError, IndexError, ValueError) as e:

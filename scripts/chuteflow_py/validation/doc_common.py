@@ -1,5 +1,5 @@
 """What docs/validation.md's two writers share (doc.py: sections 1-2 and the page;
-doc_sections.py: sections 3-6): the section titles, the verdict thresholds, number formats and
+doc_sections.py: sections 3-6; doc_closure.py: section 7): the section titles, the verdict thresholds, number formats and
 the markdown table and figure helpers."""
 from ..rundata import Missing
 from . import measure as vm
@@ -9,7 +9,8 @@ SECTIONS = ["1. 40° P1, 80 mm dam: calibration, retained mass, front, Figs. 8, 
             "3. Sensitivities: stiffness, n, lambda",
             "4. Where the depth-integrated model breaks down",
             "5. The two Savage–Hutter obstacle treatments",
-            "6. Cost"]
+            "6. Cost",
+            "7. Rheology or depth-averaging: SH with the closure fitted to the DEM"]
 THRESHOLDS = {
     "retained": 3.0,       # points: the issue's acceptance for the DEM's retained mass
     "rest": 1e-3,          # kinetic energy at the end / peak below this: at rest
