@@ -149,8 +149,9 @@ int main(int argc, char** argv) {
   std::string closure_dir;
   auto* closure = app.add_subcommand(
       "closure", "fit the Pouliquen-Forterre law, K and alpha to DIR/compare.nc's DEM (DIR/closure.toml, figures)");
-  common(closure, nullptr, nullptr);
   closure->add_option("DIR", closure_dir, "run directory with compare.nc");
+  closure->add_flag("-v,--verbose", args.verbose, "more messages");
+  closure->add_flag("-q,--quiet", args.quiet, "no messages but errors and warnings");
   on(closure, [&] { return run_closure(args, closure_dir); });
 
   auto* sweep = app.add_subcommand("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)");

@@ -104,6 +104,9 @@ TEST(Closure, RecoversTheFiveParametersOfAKnownLaw) {
   EXPECT_NEAR(fc.sh.pouliquen_beta, truth.beta, 0.02 * truth.beta);
   EXPECT_NEAR(fc.sh.pouliquen_L, truth.L, 0.02 * truth.L);
   EXPECT_TRUE(fs::is_regular_file(dir / "closure.nc"));
+  const auto check = test::run_cli("check --with " + (dir / "closure.toml").string());
+  EXPECT_EQ(check.code, 0) << check.out;
+  fs::remove_all(dir);
 }
 
 TEST(Closure, LeastSquaresAloneIsPulledByTheOutliers) {
@@ -119,6 +122,7 @@ TEST(Closure, LeastSquaresAloneIsPulledByTheOutliers) {
       std::max({std::abs(l.delta1_deg / truth.delta1_deg - 1), std::abs(l.delta2_deg / truth.delta2_deg - 1),
                 std::abs(l.beta / truth.beta - 1), std::abs(l.L / truth.L - 1), std::abs(l.gamma / truth.gamma - 1)});
   EXPECT_GT(worst, 0.02);
+  fs::remove_all(dir);
 }
 
 TEST(Closure, BadInputExitsTwoNamingTheFile) {
@@ -138,6 +142,8 @@ TEST(Closure, BadInputExitsTwoNamingTheFile) {
   r = test::run_cli("check --with " + (dir / "frag.toml").string());
   EXPECT_EQ(r.code, exit_bad_input) << r.out;
   EXPECT_NE(r.out.find("frag.toml"), std::string::npos) << r.out;
+  EXPECT_EQ(test::run_cli("closure --help").code, 0);
+  fs::remove_all(dir);
 }
 
 }  // namespace
