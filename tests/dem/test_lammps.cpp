@@ -31,7 +31,8 @@ bool have_lammps() {
 }
 
 const std::string small =
-    " --set release.particles=300 --set output.end_time=0.04 --set output.interval=0.01 --set dem.rolling=free";
+    " --set release.particles=300 --set output.end_time=0.04 --set output.interval=0.01 --set dem.rolling=free "
+    "--set dem.rolling_resistance=none";
 
 // Every variable: its dimensions (name = length) and units.
 std::map<std::string, std::string> contract(const fs::path& file) {
