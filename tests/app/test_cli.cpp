@@ -52,9 +52,10 @@ TEST(Cli, CheckPrintsTheDerivedQuantitiesForEveryCase) {
     if (e.path().extension() != ".toml") continue;
     const Result r = run("check " + e.path().string());
     EXPECT_EQ(r.code, 0) << e.path() << r.out;
-    for (const char* what :
-         {"transition radius", "particles", "released mass", "contact time", "time step", "grid", "CFL step"})
+    for (const char* what : {"particles", "released mass", "contact time", "time step", "grid", "CFL step"})
       EXPECT_NE(r.out.find(what), std::string::npos) << e.path() << " lacks " << what;
+    const bool plane = r.out.find("shape                          plane") != std::string::npos;  // cases/repose.toml
+    EXPECT_EQ(r.out.find("transition radius") != std::string::npos, !plane) << e.path() << r.out;
   }
   // The paper's parameters: t_c = 6.3e-4 s, automatic step about 3e-5 s (docs/physics.md §2).
   const Result r = run("check");
