@@ -17,21 +17,13 @@
 #include "app/full_case.hpp"
 #include "compare/run.hpp"
 #include "core/netcdf.hpp"
+#include "core/netcdf_dem.hpp"
+#include "core/netcdf_sh.hpp"
 
 namespace {
 
 using namespace cf;
 namespace fs = std::filesystem;
-
-nc::VarSpec spec(const std::string& name, nc_type type, std::vector<std::string> dims, const std::string& units) {
-  nc::VarSpec v;
-  v.name = name;
-  v.type = type;
-  v.dims = std::move(dims);
-  v.units = units;
-  v.long_name = name;
-  return v;
-}
 
 // Particle i at time t: a cap heap whose centre slides down with a = 3 m/s2 and stops on the
 // run-out, stretched along s and y and thinned as it goes.
@@ -54,22 +46,30 @@ void write_dem(const fs::path& path, const app::FullCase& fc, const std::vector<
     h.d.push_back(0.004 + 0.002 * u01(rng));
   }
   nc::Writer w(path);
-  w.dim("time", 0);
-  w.dim("particle", np);
-  w.var(spec("time", NC_DOUBLE, {"time"}, "s"));
-  w.var(spec("diameter", NC_DOUBLE, {"particle"}, "m"));
-  w.var(spec("mass", NC_DOUBLE, {"particle"}, "kg"));
-  const std::vector<std::string> per = {
-      "x", "y", "z", "u", "v", "w", "s", "n", "base_force_s", "base_force_y", "base_force_n", "active"};
-  for (const auto& n : per) w.var(spec(n, NC_FLOAT, {"time", "particle"}, "1"));
-  for (const char* n : {"mass_retained", "front_s"}) w.var(spec(n, NC_DOUBLE, {"time"}, "1"));
+  w.dim(dem_nc::dim_time, 0);
+  w.dim(dem_nc::dim_particle, np);
+  const nc::Var* const per[] = {&dem_nc::x,
+                                &dem_nc::y,
+                                &dem_nc::z,
+                                &dem_nc::u,
+                                &dem_nc::v,
+                                &dem_nc::w,
+                                &dem_nc::s,
+                                &dem_nc::n,
+                                &dem_nc::base_force_s,
+                                &dem_nc::base_force_y,
+                                &dem_nc::base_force_n,
+                                &dem_nc::active};
+  for (const nc::Var* v : {&dem_nc::time, &dem_nc::diameter, &dem_nc::mass, &dem_nc::mass_retained, &dem_nc::front_s})
+    w.var(nc::VarSpec(*v));
+  for (const nc::Var* v : per) w.var(nc::VarSpec(*v));
   w.standard_attributes(c, "synthetic dem.nc for bench_compare");
   w.end_define();
   std::vector<double> mass(np);
   for (std::size_t i = 0; i < np; ++i) mass[i] = c.material.density * std::numbers::pi / 6 * std::pow(h.d[i], 3);
   w.put(w.id("diameter"), h.d.data());
   w.put(w.id("mass"), mass.data());
-  std::vector<std::vector<float>> rec(per.size(), std::vector<float>(np));
+  std::vector<std::vector<float>> rec(std::size(per), std::vector<float>(np));
   for (std::size_t k = 0; k < times.size(); ++k) {
     const double t = times[k], stretch = 1 + 4 * t, centre = std::min(c.cap.position + 1.5 * t * t, 1.7);
     for (std::size_t i = 0; i < np; ++i) {
@@ -80,9 +80,9 @@ void write_dem(const fs::path& path, const app::FullCase& fc, const std::vector<
       const float vals[] = {float(x[0]),      float(x[1]), float(x[2]), float(v[0]),
                             float(v[1]),      float(v[2]), float(s),    float(n),
                             float(-0.4 * fn), 0.0f,        float(fn),   s < chute.length() ? 1.0f : 0.0f};
-      for (std::size_t q = 0; q < per.size(); ++q) rec[q][i] = vals[q];
+      for (std::size_t q = 0; q < std::size(per); ++q) rec[q][i] = vals[q];
     }
-    for (std::size_t q = 0; q < per.size(); ++q) w.put(w.id(per[q]), {k, 0}, {1, np}, rec[q].data());
+    for (std::size_t q = 0; q < std::size(per); ++q) w.put(w.id(per[q]->name), {k, 0}, {1, np}, rec[q].data());
     const double zero = 0.0;
     w.put(w.id("time"), {k}, {1}, &t);
     w.put(w.id("mass_retained"), {k}, {1}, &zero);
@@ -94,13 +94,16 @@ void write_dem(const fs::path& path, const app::FullCase& fc, const std::vector<
 void write_sh(const fs::path& path, const app::FullCase& fc, const std::vector<double>& times) {
   const Grid g = app::sh_grid(fc);
   nc::Writer w(path);
-  w.dim("time", 0);
-  w.dim("y", g.ny());
-  w.dim("s", g.ns());
-  for (const auto& [n, d] : {std::pair{"time", "time"}, std::pair{"s", "s"}, std::pair{"y", "y"}})
-    w.var(spec(n, NC_DOUBLE, {d}, "1"));
-  for (const char* n : {"h", "u", "v"}) w.var(spec(n, NC_DOUBLE, {"time", "y", "s"}, "1"));
-  for (const char* n : {"mass_retained", "front_s"}) w.var(spec(n, NC_DOUBLE, {"time"}, "1"));
+  w.dim(sh_nc::dim_time, 0);
+  w.dim(sh_nc::dim_y, g.ny());
+  w.dim(sh_nc::dim_s, g.ns());
+  for (const nc::Var* v : {&sh_nc::time, &grid_nc::s, &grid_nc::y, &sh_nc::mass_retained, &sh_nc::front_s})
+    w.var(nc::VarSpec(*v));
+  for (const nc::Var* v : {&sh_nc::h, &sh_nc::u, &sh_nc::v}) {
+    nc::VarSpec spec(*v);
+    spec.type = NC_DOUBLE;  // as the benchmark's figures were taken (docs/performance.md)
+    w.var(spec);
+  }
   w.standard_attributes(fc.base, "synthetic sh.nc for bench_compare");
   w.end_define();
   w.put(w.id("s"), g.s.data());

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "app/full_case.hpp"
+#include "bench/plane_system.hpp"
 #include "dem/release.hpp"
 #include "dem/step.hpp"
 
@@ -175,25 +176,13 @@ struct Timing {
 Timing run_box(const app::FullCase& fc, long n, long per_copy, long warm, long steps, long tile, long prefetch_from) {
   const Box b = box_for(n, fc.base.material.diameter_max, per_copy);
   ChuteParams plane = fc.base.chute;
-  plane.shape = ChuteShape::plane;
   plane.inclination_deg = inclination_deg;
   plane.upper_length = b.s0 + b.length() + 1.0;
   plane.width = b.width;
   plane.side_walls = true;
-  DamParams no_dam = fc.base.dam;
-  no_dam.present = false;
-  const Chute chute(plane, no_dam, fc.base.cap);
+  const Chute chute = bench::plane_chute(fc, plane, false);
   System s;
-  s.model = make_model(fc.base, fc.dem);
-  s.nl.skin = fc.dem.neighbour_skin;
-  if (tile > 0) s.nl.tile = static_cast<std::size_t>(tile);  // particles per tile of the row pass
-  if (prefetch_from >= 0) s.nl.prefetch_from = static_cast<std::size_t>(prefetch_from);
-  s.walls.chute = &chute;
-  s.walls.surface = true;
-  s.walls.side_walls = true;
-  s.walls.dam = false;
-  s.walls.cap = false;
-  s.walls.remove_at_end = false;
+  bench::setup(s, fc, chute, fc.dem.neighbour_skin, tile, prefetch_from);
   const auto g0 = std::chrono::steady_clock::now();
   fill_box(b, n, fc.base.material, chute, s.p);
   const double generation = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "app/full_case.hpp"
+#include "bench/plane_system.hpp"
 #include "core/error.hpp"
 #include "dem/release.hpp"
 #include "dem/step.hpp"
@@ -224,14 +225,11 @@ int run(const fs::path& dir, long steps, int threads, double skin, long tile, lo
   const app::FullCase fc = app::load_case("", {});
   const Settled st = read_data(dir / "settled.data");
   ChuteParams plane = fc.base.chute;  // the incline as one plane, long enough, no side walls
-  plane.shape = ChuteShape::plane;
   plane.upper_length = 3.0;
   plane.side_walls = false;
-  DamParams dam = fc.base.dam;
-  dam.present = true;
-  const Chute chute(plane, dam, fc.base.cap);
+  const Chute chute = bench::plane_chute(fc, plane, true);  // the cap lifted
   System s;
-  s.model = make_model(fc.base, fc.dem);
+  bench::setup(s, fc, chute, skin > 0 ? skin : fc.dem.neighbour_skin, tile, prefetch_from);
   s.model.rolling = SpinModels::index<FreeRolling>;  // LAMMPS has no rolling constraint
   s.model.rolling_resistance = RollingResistances::find(resistance);
   if (s.model.rolling_resistance == RollingResistances::size)
@@ -240,15 +238,6 @@ int run(const fs::path& dir, long steps, int threads, double skin, long tile, lo
     c->rolling_friction = 0.3;
     c->rolling_damping = 0.3;
   }
-  s.nl.skin = skin > 0 ? skin : fc.dem.neighbour_skin;
-  if (tile > 0) s.nl.tile = static_cast<std::size_t>(tile);
-  if (prefetch_from >= 0) s.nl.prefetch_from = static_cast<std::size_t>(prefetch_from);
-  s.walls.chute = &chute;
-  s.walls.surface = true;
-  s.walls.side_walls = false;
-  s.walls.dam = true;
-  s.walls.cap = false;  // lifted
-  s.walls.remove_at_end = false;
   for (const Sphere& q : st.spheres) {
     s.p.add(to_v3(chute.to_lab({q.s, q.y, q.n})), 0.5 * q.diameter, st.density);
     s.p.velocity[s.p.size() - 1] = to_v3(chute.vector_to_lab(q.s, {q.vs, q.vy, q.vn}));  // spins stay 0

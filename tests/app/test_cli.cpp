@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,22 +17,7 @@ namespace {
 using Result = cf::test::CliResult;
 Result run(const std::string& args) { return cf::test::run_cli(args); }
 
-// A fresh directory, removed with everything in it when the test ends.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("chuteflow_cli_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  operator const fs::path&() const { return path; }
-  fs::path operator/(const std::string& f) const { return path / f; }
-  std::string string() const { return path.string(); }
-};
+using cf::test::TempDir;
 
 }  // namespace
 
@@ -90,14 +76,7 @@ TEST(Cli, GeometryWritesAFileNcdumpReads) {
   const TempDir d("geometry");
   const Result r = run("geometry --out " + d.string() + " -q");
   ASSERT_EQ(r.code, 0) << r.out;
-  const Result dump = [&] {
-    const std::string cmd = "ncdump -h " + (d / "geometry.nc").string() + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-    return Result{WEXITSTATUS(pclose(p)), out};
-  }();
+  const Result dump = cf::test::run_shell("ncdump -h " + (d / "geometry.nc").string());
   ASSERT_EQ(dump.code, 0) << dump.out;
   for (const char* name : {"double s(s)", "double y(y)", "double X(s)", "double Z(s)", "double zeta(s)",
                            "double kappa(s)", "dam_mask(y, s)", "Conventions = \"CF-1.10\"", "units"})

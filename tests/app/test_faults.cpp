@@ -29,10 +29,13 @@
 #include "core/netcdf.hpp"
 #include "core/netcdf_dem.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+using cf::test::fresh_dir;
 
 using Result = cf::test::CliResult;
 Result run(const std::string& args) { return cf::test::run_cli(args); }
@@ -40,19 +43,7 @@ Result run(const std::string& args) { return cf::test::run_cli(args); }
 const std::string tiny =
     " --set output.end_time=0.02 --set release.particles=20 --set sh.cells_s=64 --set sh.cells_y=16";
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_faults_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_text(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cf::test::read_text;
 
 std::vector<std::string> temporaries(const fs::path& d) {
   std::vector<std::string> out;
@@ -144,7 +135,7 @@ struct Runs {
 };
 const Runs& runs() {
   static const Runs r = [] {
-    Runs x{temp_dir("base"), temp_dir("other")};
+    Runs x{fresh_dir("base"), fresh_dir("other")};
     Result a = run("dem --out " + x.base.string() + tiny + " -q");
     EXPECT_EQ(a.code, 0) << a.out;
     a = run("sh --out " + x.base.string() + tiny + " -q");
@@ -175,7 +166,7 @@ void fill(const fs::path& dir, std::size_t leave) {
 // Item 1: a full disk exits 3 (not 139) with a message naming the file, and leaves no
 // temporary; a text written atomically keeps the previous version.
 TEST(Faults, FullDiskExitsThreeWithAMessageAndNoTemporary) {
-  const fs::path mnt = temp_dir("tmpfs");
+  const fs::path mnt = fresh_dir("tmpfs");
   if (!mount_tmpfs(mnt, "2m")) GTEST_SKIP() << "cannot mount a tmpfs here (needs root): the full-disk test is skipped";
   const auto& r = runs();
   // sh: its output of the default grid (383 x 220, four float fields per record) outgrows 2 MB
@@ -208,7 +199,7 @@ TEST(Faults, FullDiskExitsThreeWithAMessageAndNoTemporary) {
 // Item 4: a second run into a directory in use exits 2 at once naming the owner; a stale lock
 // is taken over; the lock is gone after the run.
 TEST(Faults, OneWriterPerRunDirectory) {
-  const fs::path d = temp_dir("lock");
+  const fs::path d = fresh_dir("lock");
   const fs::path lock = d / std::string(cf::app::lock_name);
   std::ofstream(lock) << "pid = 1\ncommand = \"paired\"\ncase = \"x\"\ncase_hash = \"0\"\n";  // pid 1 is alive
   Result r = run("sh --out " + d.string() + tiny);
@@ -237,7 +228,7 @@ TEST(Faults, OneWriterPerRunDirectory) {
 
 // Item 4: SIGKILL of `paired` leaves no orphan solver (they get SIGTERM when it dies).
 TEST(Faults, SolversDieWithTheirPairedParent) {
-  const fs::path d = temp_dir("orphan");
+  const fs::path d = fresh_dir("orphan");
   // A DEM of 1000 s simulated time (minutes of wall time): still running when its parent is
   // killed, and long after the wait below unless it is stopped.
   const pid_t paired =
@@ -267,7 +258,7 @@ TEST(Faults, SolversDieWithTheirPairedParent) {
 // Item 6: temporaries of dead processes are removed by the next run in the directory, those
 // of live ones are kept.
 TEST(Faults, TemporariesOfDeadProcessesAreCleanedByTheNextRun) {
-  const fs::path d = temp_dir("temps");
+  const fs::path d = fresh_dir("temps");
   const long dead = dead_pid();
   const std::vector<fs::path> stale = {d / (".dem.nc.tmp-" + std::to_string(dead) + "-0"),
                                        d / ("report.html.tmp" + std::to_string(dead)),
@@ -290,7 +281,7 @@ TEST(Faults, TemporariesOfDeadProcessesAreCleanedByTheNextRun) {
 // of different cases; both exit 2 with a message and no traceback.
 TEST(Faults, BrokenOrMismatchedInputsExitTwo) {
   const auto& r = runs();
-  const fs::path d = temp_dir("nan");
+  const fs::path d = fresh_dir("nan");
   fs::copy_file(r.base / "dem.nc", d / "dem.nc");
   fs::copy_file(r.base / "sh.nc", d / "sh.nc");
   {
@@ -314,7 +305,7 @@ TEST(Faults, BrokenOrMismatchedInputsExitTwo) {
   EXPECT_FALSE(fs::exists(d / "compare.nc"));
   EXPECT_TRUE(temporaries(d).empty());
   // report: dem.nc of the default case, sh.nc of another basal friction.
-  const fs::path m = temp_dir("mismatch");
+  const fs::path m = fresh_dir("mismatch");
   fs::copy_file(r.base / "dem.nc", m / "dem.nc");
   fs::copy_file(r.other / "sh.nc", m / "sh.nc");
   Result rep = run("report " + m.string());
@@ -332,7 +323,7 @@ TEST(Faults, FilesSayWhetherTheyAreComplete) {
   const auto& r = runs();
   EXPECT_EQ(global_text(r.base / "dem.nc", "status"), "complete");
   EXPECT_EQ(global_text(r.base / "sh.nc", "status"), "complete");
-  const fs::path d = temp_dir("status");
+  const fs::path d = fresh_dir("status");
   fs::copy_file(r.base / "dem.nc", d / "dem.nc");
   fs::copy_file(r.base / "sh.nc", d / "sh.nc");
   Result c = run("compare " + d.string() + " -q");
@@ -359,7 +350,7 @@ TEST(Faults, FilesSayWhetherTheyAreComplete) {
 
 // Item 11: a DEM stopped by SIGTERM leaves dem.nc "interrupted".
 TEST(Faults, AStoppedDemSaysInterrupted) {
-  const fs::path d = temp_dir("sigterm");
+  const fs::path d = fresh_dir("sigterm");
   const pid_t dem = start({"dem", "--out", d.string(), "--set", "output.end_time=30", "--set", "release.particles=20"},
                           d / "dem.out");
   ASSERT_TRUE(wait_for([&] { return fs::exists(d / "dem.nc") || gone(dem); }, 120)) << read_text(d / "dem.out");

@@ -19,6 +19,7 @@
 #include "app/sweep.hpp"
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace cf;
@@ -26,15 +27,10 @@ using namespace cf::app;
 
 namespace {
 
+using cf::test::fresh_dir;
+
 TomlValue stamp_of(const std::vector<std::string>& overrides) {
   return parse_stamp(load_case("", overrides).base.resolved_text());
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_paired_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 }  // namespace
@@ -90,7 +86,7 @@ TEST(Stamp, ARemovedDamAndAnUnresolvedSectionAreSeen) {
 }
 
 TEST(Stamp, InspectOutputNeedsTheWholeTimeRange) {
-  const fs::path d = temp_dir("inspect");
+  const fs::path d = fresh_dir("inspect");
   const Case c = load_case("", {"output.end_time=0.1"}).base;
   const TomlValue cur = parse_stamp(c.resolved_text());
   auto write = [&](const std::vector<double>& times, const Case& from) {
@@ -210,7 +206,7 @@ TEST(Sweep, SummaryHasOneRowPerRunAndTheUnionOfMetrics) {
             "01_a=1,done,,1,1.5,1.25,\n"
             "02_a=2,failed,\"exit 3: diverged, at t = 0.1\",2,,2,0.5\n");
   EXPECT_NE(sweep_manifest("x.toml", "zip", {"a"}, runs).find("status = \"failed\""), std::string::npos);
-  const fs::path d = temp_dir("metrics");
+  const fs::path d = fresh_dir("metrics");
   EXPECT_TRUE(run_metrics(d).empty());  // nothing there: no metrics, no error
   fs::remove_all(d);
 }
@@ -220,7 +216,7 @@ TEST(Child, ExitCodesAndStopForwarding) {
   EXPECT_FALSE(wait_all(c, nullptr));
   EXPECT_EQ(c[0].exit_code, 0);
   EXPECT_EQ(c[1].exit_code, 3);
-  const fs::path d = temp_dir("child");
+  const fs::path d = fresh_dir("child");
   std::atomic<bool> stop{false};
   std::vector<Child> s = {spawn("sleep", {"/bin/sh", "-c", "echo started; exec sleep 30"}, d / "log")};
   std::thread t([&] {
@@ -252,7 +248,7 @@ TEST(Child, ExitCodesAndStopForwarding) {
 // A solver stopped by a signal keeps what it wrote and exits 130, not 0: a caller (paired, a
 // script) must not take the run for finished.
 TEST(Child, AStoppedSolverExits130AndKeepsItsFiles) {
-  const fs::path d = temp_dir("stopped");
+  const fs::path d = fresh_dir("stopped");
   const std::string exe = CHUTEFLOW_EXE;
   const std::vector<std::string> long_run = {"--set", "output.end_time=100", "-q"};
   auto argv = [&](const std::string& cmd, std::vector<std::string> extra) {

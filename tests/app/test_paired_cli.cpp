@@ -11,20 +11,16 @@
 #include <string>
 
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using cf::test::fresh_dir;
+
 using Result = cf::test::CliResult;
 Result run(const std::string& args) { return cf::test::run_cli(args); }
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_pcli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 void write(const fs::path& f, const std::string& text) { std::ofstream(f) << text; }
 
@@ -34,7 +30,7 @@ const std::string tiny =
 }  // namespace
 
 TEST(PairedCli, RunsBothModelsThenReusesWhatIsFinished) {
-  const fs::path d = temp_dir("run");
+  const fs::path d = fresh_dir("run");
   Result r = run("paired --out " + d.string() + tiny);
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"dem.nc", "sh.nc", "compare.nc", "report.html", "run_times.toml", "sh.log"})
@@ -61,7 +57,7 @@ TEST(PairedCli, RunsBothModelsThenReusesWhatIsFinished) {
 }
 
 TEST(PairedCli, BadInputExitsWith2) {
-  const fs::path d = temp_dir("bad");
+  const fs::path d = fresh_dir("bad");
   write(d / "file", "x");
   Result r = run("paired --out " + (d / "file").string());
   EXPECT_EQ(r.code, 2) << r.out;

@@ -10,38 +10,25 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result shell(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  return {WEXITSTATUS(pclose(p)), out};
-}
+using Result = cf::test::CliResult;
+using cf::test::run_shell;
 
 fs::path fixture(const std::string& name, const std::string& args = "") {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_report_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
+  const fs::path d = cf::test::fresh_dir("report_" + name);
   const Result r =
-      shell("/usr/bin/python3 " CHUTEFLOW_SOURCE_DIR "/tests/app/make_fixture.py " + d.string() + " " + args);
+      run_shell("/usr/bin/python3 " CHUTEFLOW_SOURCE_DIR "/tests/app/make_fixture.py " + d.string() + " " + args);
   EXPECT_EQ(r.code, 0) << r.out;
   return d;
 }
 
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using cf::test::read_text;
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -53,10 +40,10 @@ int count(const std::string& text, const std::string& what) {
 
 TEST(Report, TenSectionsWithEmbeddedFigures) {
   const fs::path d = fixture("full");
-  const Result r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
+  const Result r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("report.html"), std::string::npos);
-  const std::string html = read(d / "report.html");
+  const std::string html = read_text(d / "report.html");
   EXPECT_EQ(count(html, "<h2>"), 10);
   for (const char* s : {"1. The case", "2. Particles and depth", "3. Froude number", "4. Discrepancy and breakdown",
                         "5. Centre-line profiles", "6. Velocity over depth", "7. Time series", "8. Deposits",
@@ -81,9 +68,9 @@ TEST(Report, TenSectionsWithEmbeddedFigures) {
 
 TEST(Report, MissingFilesAndVariablesGiveSectionsThatSaySo) {
   const fs::path d = fixture("partial", "--without dem.nc --drop profile_u breakdown X Z sh.dam_force_s");
-  Result r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
+  Result r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + d.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  std::string html = read(d / "report.html");
+  std::string html = read_text(d / "report.html");
   EXPECT_EQ(count(html, "<h2>"), 10);
   EXPECT_NE(html.find("Not found in"), std::string::npos);
   EXPECT_NE(html.find("dem.nc"), std::string::npos);
@@ -93,12 +80,12 @@ TEST(Report, MissingFilesAndVariablesGiveSectionsThatSaySo) {
   // An empty directory still gives the ten sections, each saying what it needs.
   const fs::path e = d / "empty";
   fs::create_directories(e);
-  r = shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());
+  r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  html = read(e / "report.html");
+  html = read_text(e / "report.html");
   EXPECT_EQ(count(html, "<h2>"), 10);
   EXPECT_GE(count(html, "is missing"), 9);
   // Not a directory: exit 2.
-  EXPECT_EQ(shell(std::string(CHUTEFLOW_EXE) + " report " + (d / "sh.nc").string()).code, 2);
+  EXPECT_EQ(run_shell(std::string(CHUTEFLOW_EXE) + " report " + (d / "sh.nc").string()).code, 2);
   fs::remove_all(d);
 }

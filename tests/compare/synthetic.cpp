@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "compare/fields.hpp"
 #include "core/netcdf.hpp"
+#include "core/netcdf_dem.hpp"
+#include "core/netcdf_sh.hpp"
 
 namespace cf::test {
 
@@ -62,136 +65,110 @@ LabParticles to_lab(const Chute& chute, const compare::Particles& p) {
   return l;
 }
 
-namespace {
-
-nc::VarSpec spec(const std::string& name, nc_type type, std::vector<std::string> dims, const std::string& units) {
-  nc::VarSpec v;
-  v.name = name;
-  v.type = type;
-  v.dims = std::move(dims);
-  v.units = units;
-  v.long_name = name;
-  return v;
+CoarseFields coarse_grain(const Grid& g, const Chute& chute, const compare::Particles& p, const compare::Settings& s,
+                          double density, double nu_b) {
+  CoarseFields r;
+  compare::Weights w;
+  compare::kernel_weights(g, {s.kernel, s.width}, p, w);
+  compare::column_sums(g, p, w, r.cs);
+  r.ls.resize(g.ns() * g.ny(), static_cast<std::size_t>(s.layers));
+  compare::layer_thickness(r.cs, s.column_extent, r.ls);
+  compare::layer_sums(g, p, w, r.ls);
+  compare::dem_fields(g, chute, r.cs, r.ls, density, nu_b, s, r.f);
+  return r;
 }
-
-}  // namespace
 
 void write_dem_nc(const fs::path& path, const Case& c, const std::vector<double>& times,
                   const std::vector<LabParticles>& snaps, const std::set<std::string>& omit) {
+  namespace d = dem_nc;
   nc::Writer w(path);
   const std::size_t np = snaps.front().x.size();
-  w.dim("time", 0);
-  w.dim("particle", np);
-  auto def = [&](const std::string& name, nc_type type, std::vector<std::string> dims, const std::string& units) {
-    if (!omit.count(name)) w.var(spec(name, type, std::move(dims), units));
-  };
-  def("time", NC_DOUBLE, {"time"}, "s");
-  def("particle_id", NC_INT, {"particle"}, "1");
-  def("diameter", NC_DOUBLE, {"particle"}, "m");
-  def("mass", NC_DOUBLE, {"particle"}, "kg");
-  const std::vector<std::string> per = {"x",
-                                        "y",
-                                        "z",
-                                        "u",
-                                        "v",
-                                        "w",
-                                        "omega_x",
-                                        "omega_y",
-                                        "omega_z",
-                                        "s",
-                                        "n",
-                                        "contacts",
-                                        "base_force_s",
-                                        "base_force_y",
-                                        "base_force_n",
-                                        "active"};
-  for (const auto& n : per) def(n, NC_FLOAT, {"time", "particle"}, "1");
-  for (const char* n : {"kinetic_energy", "mass_on_chute", "mass_retained", "front_s"})
-    def(n, NC_DOUBLE, {"time"}, "1");
+  w.dim(d::dim_time, 0);
+  w.dim(d::dim_particle, np);
+  auto kept = [&](const nc::Var* v) { return omit.count(std::string(v->name)) == 0; };
+  // The contract's variables but the dam force (the synthetic flows meet no dam).
+  const nc::Var* const series[] = {&d::time, &d::kinetic_energy, &d::mass_on_chute, &d::mass_retained, &d::front_s};
+  for (const nc::Var* v : {&d::particle_id, &d::diameter, &d::mass, &d::contacts, &d::active})
+    if (kept(v)) w.var(nc::VarSpec(*v));
+  for (const auto& list :
+       {std::span<const nc::Var* const>(d::particle_fields), std::span<const nc::Var* const>(series)})
+    for (const nc::Var* v : list)
+      if (kept(v)) w.var(nc::VarSpec(*v));
   w.standard_attributes(c, "synthetic dem.nc");
-  w.att("time_step", 3e-5);
+  w.att(d::att_time_step, 3e-5);
   w.att("particle_count", static_cast<long long>(np));
   w.end_define();
-  auto put = [&](const std::string& name, const std::vector<double>& v) {
-    if (!omit.count(name)) w.put(w.id(name), v.data());
-  };
-  put("diameter", snaps.front().diameter);
-  put("mass", snaps.front().mass);
+  if (kept(&d::diameter)) w.put(w.id(d::diameter.name), snaps.front().diameter.data());
+  if (kept(&d::mass)) w.put(w.id(d::mass.name), snaps.front().mass.data());
   const Chute chute = c.chute_geometry();
   for (std::size_t k = 0; k < times.size(); ++k) {
     const LabParticles& p = snaps[k];
-    auto rec = [&](const std::string& name, const std::vector<double>& v) {
-      if (omit.count(name)) return;
-      std::vector<float> f(v.begin(), v.end());
-      w.put(w.id(name), {k, 0}, {1, np}, f.data());
-    };
     std::vector<double> s(np), n(np), ones(np, 1.0);
     for (std::size_t i = 0; i < np; ++i) {
       const ChutePoint q = chute.to_chute({p.x[i], p.y[i], p.z[i]});
       s[i] = q.s;
       n[i] = q.n;
     }
-    for (const auto& [name, v] :
-         std::vector<std::pair<std::string, const std::vector<double>*>>{{"x", &p.x},
-                                                                         {"y", &p.y},
-                                                                         {"z", &p.z},
-                                                                         {"u", &p.u},
-                                                                         {"v", &p.v},
-                                                                         {"w", &p.w},
-                                                                         {"s", &s},
-                                                                         {"n", &n},
-                                                                         {"base_force_s", &p.fs},
-                                                                         {"base_force_y", &p.fy},
-                                                                         {"base_force_n", &p.fn},
-                                                                         {"active", &ones}})
-      rec(name, *v);
-    for (const char* name : {"time", "kinetic_energy", "mass_on_chute", "mass_retained", "front_s"}) {
-      if (omit.count(name)) continue;
-      const double value = std::string(name) == "time" ? times[k] : 0.1 * static_cast<double>(k + 1);
-      w.put(w.id(name), {k}, {1}, &value);
-    }
+    const std::pair<const nc::Var*, const std::vector<double>*> fields[] = {{&d::x, &p.x},
+                                                                            {&d::y, &p.y},
+                                                                            {&d::z, &p.z},
+                                                                            {&d::u, &p.u},
+                                                                            {&d::v, &p.v},
+                                                                            {&d::w, &p.w},
+                                                                            {&d::s, &s},
+                                                                            {&d::n, &n},
+                                                                            {&d::base_force_s, &p.fs},
+                                                                            {&d::base_force_y, &p.fy},
+                                                                            {&d::base_force_n, &p.fn},
+                                                                            {&d::active, &ones}};
+    for (const auto& [var, values] : fields)
+      if (kept(var)) {
+        const std::vector<float> f(values->begin(), values->end());
+        w.put(w.id(var->name), {k, 0}, {1, np}, f.data());
+      }
+    for (const nc::Var* var : series)
+      if (kept(var)) {
+        const double value = var == &d::time ? times[k] : 0.1 * static_cast<double>(k + 1);
+        w.put(w.id(var->name), {k}, {1}, &value);
+      }
   }
   w.commit();
 }
 
 void write_sh_nc(const fs::path& path, const Case& c, const Grid& g, const std::vector<double>& times,
                  const std::vector<ShRecord>& records) {
+  namespace d = sh_nc;
   nc::Writer w(path);
-  w.dim("time", 0);
-  w.dim("y", g.ny());
-  w.dim("s", g.ns());
-  w.var(spec("time", NC_DOUBLE, {"time"}, "s"));
-  w.var(spec("s", NC_DOUBLE, {"s"}, "m"));
-  w.var(spec("y", NC_DOUBLE, {"y"}, "m"));
-  for (const char* n : {"h", "u", "v", "froude"}) w.var(spec(n, NC_DOUBLE, {"time", "y", "s"}, "1"));
-  w.var(spec("solid", NC_BYTE, {"y", "s"}, "1"));
-  for (const char* n : {"mass", "mass_outflow", "mass_retained", "front_s", "time_step"})
-    w.var(spec(n, NC_DOUBLE, {"time"}, "1"));
+  w.dim(d::dim_time, 0);
+  w.dim(d::dim_y, g.ny());
+  w.dim(d::dim_s, g.ns());
+  const nc::Var* const series[] = {&d::time, &d::mass, &d::mass_outflow, &d::mass_retained, &d::front_s, &d::time_step};
+  for (const nc::Var* v : {&grid_nc::s, &grid_nc::y, &d::solid}) w.var(nc::VarSpec(*v));
+  for (const nc::Var* v : series) w.var(nc::VarSpec(*v));
+  // The fields in double (the contract's float32 would round them): an SH record equal to the
+  // coarse-grained DEM then gives discrepancies of exactly zero.
+  const std::pair<const nc::Var*, const std::vector<double> ShRecord::*> fields[] = {
+      {&d::h, &ShRecord::h}, {&d::u, &ShRecord::u}, {&d::v, &ShRecord::v}, {&d::froude, &ShRecord::u}};
+  for (const auto& [v, member] : fields) {
+    nc::VarSpec spec(*v);
+    spec.type = NC_DOUBLE;
+    w.var(spec);
+  }
   w.standard_attributes(c, "synthetic sh.nc");
   w.end_define();
-  w.put(w.id("s"), g.s.data());
-  w.put(w.id("y"), g.y.data());
+  w.put(w.id(grid_nc::s.name), g.s.data());
+  w.put(w.id(grid_nc::y.name), g.y.data());
   const std::vector<signed char> solid(g.ns() * g.ny(), 0);
-  w.put(w.id("solid"), solid.data());
+  w.put(w.id(d::solid.name), solid.data());
   for (std::size_t k = 0; k < times.size(); ++k) {
     const std::vector<std::size_t> start{k, 0, 0}, count{1, g.ny(), g.ns()};
-    w.put(w.id("h"), start, count, records[k].h.data());
-    w.put(w.id("u"), start, count, records[k].u.data());
-    w.put(w.id("v"), start, count, records[k].v.data());
-    w.put(w.id("froude"), start, count, records[k].u.data());
-    for (const char* name : {"time", "mass", "mass_outflow", "mass_retained", "front_s", "time_step"}) {
-      const double value = std::string(name) == "time" ? times[k] : 0.2 * static_cast<double>(k + 1);
-      w.put(w.id(name), {k}, {1}, &value);
+    for (const auto& [v, member] : fields) w.put(w.id(v->name), start, count, (records[k].*member).data());
+    for (const nc::Var* v : series) {
+      const double value = v == &d::time ? times[k] : 0.2 * static_cast<double>(k + 1);
+      w.put(w.id(v->name), {k}, {1}, &value);
     }
   }
   w.commit();
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_compare_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 }  // namespace cf::test

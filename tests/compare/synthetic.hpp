@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "compare/coarse_grain.hpp"
+#include "compare/fields.hpp"
+#include "compare/settings.hpp"
 #include "core/case.hpp"
 #include "core/grid.hpp"
 
@@ -36,6 +38,16 @@ struct LabParticles {
 };
 LabParticles to_lab(const Chute& chute, const compare::Particles& p);
 
+// The compare module's chain on one particle set (docs/physics.md §4): kernel weights, column
+// and layer sums, the DEM fields for bulk density `density` x `nu_b`.
+struct CoarseFields {
+  compare::ColumnSums cs;
+  compare::LayerSums ls;
+  compare::DemFields f;
+};
+CoarseFields coarse_grain(const Grid& g, const Chute& chute, const compare::Particles& p, const compare::Settings& s,
+                          double density = 2900.0, double nu_b = 0.6);
+
 // dem.nc with every snapshot of the same particles (the same count); `omit` leaves out
 // variables (to test the contract check).
 void write_dem_nc(const std::filesystem::path& path, const Case& c, const std::vector<double>& times,
@@ -47,7 +59,5 @@ struct ShRecord {
 };
 void write_sh_nc(const std::filesystem::path& path, const Case& c, const Grid& g, const std::vector<double>& times,
                  const std::vector<ShRecord>& records);
-
-std::filesystem::path temp_dir(const std::string& name);
 
 }  // namespace cf::test

@@ -12,24 +12,8 @@
 namespace cf::compare {
 namespace {
 
-struct Result {
-  ColumnSums cs;
-  LayerSums ls;
-  DemFields f;
-};
-
-Result coarse_grain(const Grid& g, const Chute& chute, const Particles& p, const Settings& s, double density = 2900.0,
-                    double nu_b = 0.6) {
-  Result r;
-  Weights w;
-  kernel_weights(g, {s.kernel, s.width}, p, w);
-  column_sums(g, p, w, r.cs);
-  r.ls.resize(g.ns() * g.ny(), static_cast<std::size_t>(s.layers));
-  layer_thickness(r.cs, s.column_extent, r.ls);
-  layer_sums(g, p, w, r.ls);
-  dem_fields(g, chute, r.cs, r.ls, density, nu_b, s, r.f);
-  return r;
-}
+using Result = test::CoarseFields;
+using test::coarse_grain;
 
 Chute plane_chute(double deg) {
   ChuteParams cp;

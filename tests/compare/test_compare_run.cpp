@@ -15,6 +15,8 @@
 #include "core/netcdf.hpp"
 #include "synthetic.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
+#include "tests/support/netcdf.hpp"
 
 namespace cf::compare {
 namespace {
@@ -57,16 +59,8 @@ test::ShRecord dem_as_sh(const fs::path& dem_nc, std::size_t k) {
   const Chute chute = dem.kase.chute_geometry();
   Particles p;
   read_snapshot(dem, chute, k, p);
-  Weights w;
-  kernel_weights(g, {s.kernel, s.width}, p, w);
-  ColumnSums cs;
-  column_sums(g, p, w, cs);
-  LayerSums ls;
-  ls.resize(g.ns() * g.ny(), static_cast<std::size_t>(s.layers));
-  layer_thickness(cs, s.column_extent, ls);
-  layer_sums(g, p, w, ls);
-  DemFields f;
-  dem_fields(g, chute, cs, ls, dem.kase.material.density, dem.kase.material.bulk_solid_fraction, s, f);
+  const DemFields f =
+      test::coarse_grain(g, chute, p, s, dem.kase.material.density, dem.kase.material.bulk_solid_fraction).f;
   test::ShRecord r{f.h, f.u, f.v};
   for (auto* v : {&r.u, &r.v})
     for (double& x : *v)
@@ -77,7 +71,7 @@ test::ShRecord dem_as_sh(const fs::path& dem_nc, std::size_t k) {
 std::vector<double> read_all(const nc::Reader& r, const std::string& name) { return r.get_double(name); }
 
 TEST(CompareRun, ShEqualToTheCoarseGrainedDemGivesZeroDiscrepancies) {
-  const fs::path dir = test::temp_dir("equal");
+  const fs::path dir = test::fresh_dir("equal");
   const Fixture f = make_fixture();
   test::write_dem_nc(dir / "dem.nc", f.fc.base, f.times, f.snaps);
   std::vector<test::ShRecord> sh;
@@ -91,42 +85,38 @@ TEST(CompareRun, ShEqualToTheCoarseGrainedDemGivesZeroDiscrepancies) {
   EXPECT_EQ(r.dim("time"), 3u);
   EXPECT_EQ(r.dim("s"), f.grid.ns());
   EXPECT_EQ(r.dim("y"), f.grid.ny());
-  for (const char* v : {"h_dem",
-                        "h_surface_dem",
-                        "u_dem",
-                        "v_dem",
-                        "u_surface_dem",
-                        "w_dem",
-                        "froude_dem",
-                        "froude_surface_dem",
-                        "alpha_dem",
-                        "pressure_ratio_dem",
-                        "mu_eff_dem",
-                        "granular_temperature_dem",
-                        "h_sh",
-                        "u_sh",
-                        "v_sh",
-                        "froude_sh",
-                        "dh",
-                        "du",
-                        "dfroude",
-                        "breakdown",
-                        "mass_retained_dem",
-                        "mass_retained_sh",
-                        "front_s_dem",
-                        "front_s_sh",
-                        "l1_h",
-                        "l1_u",
-                        "breakdown_fraction_near_dam",
-                        "breakdown_fraction_far",
-                        "profile_u",
-                        "profile_density",
-                        "profile_n",
-                        "station_s"}) {
-    ASSERT_TRUE(r.has_var(v)) << v;
-    EXPECT_FALSE(r.att_text(v, "units").empty()) << v;
-    EXPECT_FALSE(r.att_text(v, "long_name").empty()) << v;
-  }
+  ASSERT_NO_FATAL_FAILURE(cf::test::expect_described(r, {"h_dem",
+                                                         "h_surface_dem",
+                                                         "u_dem",
+                                                         "v_dem",
+                                                         "u_surface_dem",
+                                                         "w_dem",
+                                                         "froude_dem",
+                                                         "froude_surface_dem",
+                                                         "alpha_dem",
+                                                         "pressure_ratio_dem",
+                                                         "mu_eff_dem",
+                                                         "granular_temperature_dem",
+                                                         "h_sh",
+                                                         "u_sh",
+                                                         "v_sh",
+                                                         "froude_sh",
+                                                         "dh",
+                                                         "du",
+                                                         "dfroude",
+                                                         "breakdown",
+                                                         "mass_retained_dem",
+                                                         "mass_retained_sh",
+                                                         "front_s_dem",
+                                                         "front_s_sh",
+                                                         "l1_h",
+                                                         "l1_u",
+                                                         "breakdown_fraction_near_dam",
+                                                         "breakdown_fraction_far",
+                                                         "profile_u",
+                                                         "profile_density",
+                                                         "profile_n",
+                                                         "station_s"}));
   const auto dh = read_all(r, "dh"), du = read_all(r, "du"), dfr = read_all(r, "dfroude");
   const auto bits = read_all(r, "breakdown"), h = read_all(r, "h_dem"), alpha = read_all(r, "alpha_dem");
   long wet = 0, alpha_bits = 0;
@@ -164,7 +154,7 @@ TEST(CompareRun, ShEqualToTheCoarseGrainedDemGivesZeroDiscrepancies) {
 }
 
 TEST(CompareRun, ShOutputTimesThatDifferAreInterpolatedWithAWarning) {
-  const fs::path dir = test::temp_dir("interp");
+  const fs::path dir = test::fresh_dir("interp");
   const Fixture f = make_fixture();
   test::write_dem_nc(dir / "dem.nc", f.fc.base, f.times, f.snaps);
   const std::size_t cells = f.grid.ns() * f.grid.ny();
@@ -184,7 +174,7 @@ TEST(CompareRun, ShOutputTimesThatDifferAreInterpolatedWithAWarning) {
 }
 
 TEST(CompareRun, BadInputExitsWith2AndSaysWhy) {
-  const fs::path dir = test::temp_dir("bad");
+  const fs::path dir = test::fresh_dir("bad");
   const Fixture f = make_fixture();
   const std::size_t cells = f.grid.ns() * f.grid.ny();
   const test::ShRecord zero{std::vector<double>(cells, 0.0), std::vector<double>(cells, 0.0),

@@ -24,6 +24,7 @@
 #include "savage_hutter/output.hpp"
 #include "savage_hutter/settings.hpp"
 #include "synthetic.hpp"
+#include "tests/support/files.hpp"
 
 namespace cf::compare {
 namespace {
@@ -133,7 +134,7 @@ std::set<std::string> expect_file_follows(const fs::path& file, const std::vecto
   return found;
 }
 
-fs::path scratch(const std::string& name) { return test::temp_dir("contract_" + name); }
+fs::path scratch(const std::string& name) { return test::fresh_dir("contract_" + name); }
 
 TEST(Contracts, DemWriterFollowsTheContractAndTheReaderTakesItBack) {
   const app::FullCase fc = app::load_case("", {});

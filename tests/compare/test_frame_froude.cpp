@@ -13,11 +13,7 @@
 namespace cf::compare {
 namespace {
 
-struct Fields {
-  ColumnSums cs;
-  LayerSums ls;
-  DemFields f;
-};
+using Fields = test::CoarseFields;
 
 Fields coarse_grain_lab(const Grid& g, const Chute& chute, const Particles& block, const Settings& s) {
   // Through the lab frame and back, as the DEM's output is read.
@@ -27,15 +23,7 @@ Fields coarse_grain_lab(const Grid& g, const Chute& chute, const Particles& bloc
   to_chute_frame(chute, lab.x, lab.y, lab.z, lab.u, lab.v, lab.w, p);
   p.mass = lab.mass;
   for (std::size_t i = 0; i < p.size(); ++i) p.radius[i] = 0.5 * lab.diameter[i];
-  Fields r;
-  Weights w;
-  kernel_weights(g, {s.kernel, s.width}, p, w);
-  column_sums(g, p, w, r.cs);
-  r.ls.resize(g.ns() * g.ny(), static_cast<std::size_t>(s.layers));
-  layer_thickness(r.cs, s.column_extent, r.ls);
-  layer_sums(g, p, w, r.ls);
-  dem_fields(g, chute, r.cs, r.ls, 2900.0, 0.6, s, r.f);
-  return r;
+  return test::coarse_grain(g, chute, p, s);
 }
 
 Chute profile_chute() { return Chute(ChuteParams{}, {}, {}); }  // 40 degrees, Table 1

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/full_case.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -33,12 +34,7 @@ constexpr int runs = 200;
 constexpr int runs = 200;
 #endif
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using cf::test::read_text;
 
 // Single-quoted for /bin/sh.
 std::string quoted(const std::string& s) {
@@ -189,8 +185,7 @@ TEST(Fuzz, MutatedCaseFilesExitZeroOrTwo) {
   for (const auto& e : fs::directory_iterator(CHUTEFLOW_SOURCE_DIR "/cases"))
     if (e.path().extension() == ".toml") cases.push_back(read_text(e.path()));
   ASSERT_FALSE(cases.empty());
-  const fs::path dir = fs::temp_directory_path() / ("chuteflow-fuzz-" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = cf::test::fresh_dir("fuzz");
   std::mt19937 rng(25);  // issue 25
   int valid = 0, refused = 0;
   for (int i = 0; i < runs; ++i) {
@@ -215,8 +210,7 @@ TEST(Fuzz, MutatedSetValuesExitZeroOrTwo) {
   std::vector<std::string> keys;
   for (const cf::KeyTable* t : cf::app::key_tables())
     for (const cf::KeySpec& k : t->keys) keys.push_back(cf::full_key(t->section, k.name));
-  const fs::path dir = fs::temp_directory_path() / ("chuteflow-fuzz-set-" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = cf::test::fresh_dir("fuzz_set");
   std::mt19937 rng(2025);
   for (int i = 0; i < runs / 2; ++i) {
     std::string value;

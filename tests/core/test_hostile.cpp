@@ -15,11 +15,15 @@
 #include "core/case.hpp"
 #include "core/error.hpp"
 #include "errors.hpp"
+#include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 using namespace cf;
 namespace fs = std::filesystem;
 
 namespace {
+
+using cf::test::fresh_dir;
 
 using test::error_of;
 
@@ -31,26 +35,11 @@ std::string deep(int depth, bool table) {
   return s;
 }
 
-struct Outcome {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
+using Outcome = cf::test::CliResult;
 
+// At most 120 s (a hang exits 124).
 Outcome run(const std::string& args) {
-  const std::string cmd = "timeout 120 " + std::string(CHUTEFLOW_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  Outcome r;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / (name + "-" + std::to_string(getpid()));
-  fs::create_directories(d);
-  return d;
+  return cf::test::run_shell("timeout 120 " + std::string(CHUTEFLOW_EXE) + " " + args);
 }
 
 }  // namespace
@@ -80,7 +69,7 @@ TEST(Hostile, DeepNestingIsRefusedBeforeParsing) {
   // Brackets inside strings and comments are not nesting; 64 levels are still read.
   EXPECT_EQ(toml_nesting("a = \"[[[[\" # {{{{\nb = '[[[['\nc = \"\"\"\n[[[[\"\"\"\n"), 0u);
   EXPECT_NO_THROW(parse_toml("a = " + deep(static_cast<int>(max_toml_nesting), false), "ok.toml"));
-  const fs::path d = temp_dir("chuteflow-deep");
+  const fs::path d = fresh_dir("deep");
   std::ofstream(d / "deep.toml") << "[dem]\nx = " << deep(4000, true) << "\n";
   const Outcome r = run("check " + (d / "deep.toml").string());
   EXPECT_EQ(r.code, 2) << r.out;
@@ -136,7 +125,7 @@ TEST(Hostile, BadOutputDirectoryAndHugeGridAreFoundAtOnce) {
   EXPECT_EQ(dem.code, 2) << dem.out;
   EXPECT_NE(dem.out.find("--out /proc/self: cannot write"), std::string::npos) << dem.out;
   EXPECT_EQ(dem.out.find("settled"), std::string::npos) << dem.out;  // before any work
-  const fs::path d = temp_dir("chuteflow-huge-grid");
+  const fs::path d = fresh_dir("huge-grid");
   const Outcome sh = run("sh --out " + d.string() + " --set sh.cells_s=100000 --set sh.cells_y=100000");
   EXPECT_EQ(sh.code, 2) << sh.out;
   EXPECT_NE(sh.out.find("sh.cells_s"), std::string::npos) << sh.out;
@@ -145,7 +134,7 @@ TEST(Hostile, BadOutputDirectoryAndHugeGridAreFoundAtOnce) {
 
 // Item 9: messages that blamed the wrong thing or hid a clamp.
 TEST(Hostile, MessagesNameTheRealCause) {
-  const fs::path d = temp_dir("chuteflow-dir-case");
+  const fs::path d = fresh_dir("dir-case");
   const Outcome dir = run("check " + d.string());
   EXPECT_EQ(dir.code, 2);
   EXPECT_NE(dir.out.find("is a directory"), std::string::npos) << dir.out;
@@ -163,7 +152,7 @@ TEST(Hostile, MessagesNameTheRealCause) {
   EXPECT_NE(step.find("0 chooses 3.1"), std::string::npos) << step;
   EXPECT_NE(error_of({"dem.time_step=1e300"}).find("--set dem.time_step"), std::string::npos);
   // A max_speed stop blamed "the contact stiffness or time step".
-  const fs::path out = temp_dir("chuteflow-max-speed");
+  const fs::path out = fresh_dir("max-speed");
   const Outcome stop = run("dem --out " + out.string() +
                            " --set release.particles=50 --set dem.max_speed=1e-6 --set output.end_time=0.01");
   EXPECT_EQ(stop.code, 3) << stop.out;

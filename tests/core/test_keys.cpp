@@ -13,17 +13,13 @@
 #include "core/keys.hpp"
 #include "core/section_reader.hpp"
 #include "dem/release.hpp"
+#include "tests/support/files.hpp"
 
 using namespace cf;
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using cf::test::read_text;
 
 const KeyTable* table_of(std::string_view section) {
   for (const KeyTable* t : app::key_tables())

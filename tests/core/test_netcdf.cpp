@@ -8,27 +8,14 @@
 #include "core/error.hpp"
 #include "core/geometry_output.hpp"
 #include "core/netcdf.hpp"
+#include "tests/support/files.hpp"
+#include "tests/support/netcdf.hpp"
 
 using namespace cf;
 namespace fs = std::filesystem;
 
 namespace {
-// A fresh directory, removed with everything in it when the test ends.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("chuteflow_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  operator const fs::path&() const { return path; }
-  fs::path operator/(const std::string& f) const { return path / f; }
-  std::string string() const { return path.string(); }
-};
+using cf::test::TempDir;
 }  // namespace
 
 TEST(NetCDF, AbandonedWriterLeavesNothing) {
@@ -65,11 +52,7 @@ TEST(NetCDF, GeometryFileHasTheContractNames) {
   nc::Reader r(d / "geometry.nc");
   EXPECT_EQ(r.dim("s"), 100u);
   EXPECT_EQ(r.dim("y"), 20u);
-  for (const char* v : {"s", "y", "X", "Z", "zeta", "kappa", "dam_mask"}) {
-    ASSERT_TRUE(r.has_var(v)) << v;
-    EXPECT_FALSE(r.att_text(v, "units").empty()) << v;
-    EXPECT_FALSE(r.att_text(v, "long_name").empty()) << v;
-  }
+  ASSERT_NO_FATAL_FAILURE(cf::test::expect_described(r, {"s", "y", "X", "Z", "zeta", "kappa", "dam_mask"}));
   EXPECT_EQ(r.var_dims("dam_mask"), (std::vector<std::string>{"y", "s"}));
   EXPECT_EQ(r.att_text("Conventions"), "CF-1.10");
   EXPECT_NE(r.att_text("source").find("chuteflow"), std::string::npos);

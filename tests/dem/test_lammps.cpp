@@ -16,11 +16,14 @@
 
 #include "core/netcdf.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace cf::dem {
 namespace {
+
+using cf::test::fresh_dir;
 
 bool have_lammps() {
   const char* path = std::getenv("PATH");
@@ -73,13 +76,6 @@ double mean_s(const fs::path& file) {
     mass += m[i];
   }
   return sum / mass;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_lammps_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // Centre-of-mass travel along s of the small cap on both engines from the same grains (ours,

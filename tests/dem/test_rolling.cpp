@@ -13,6 +13,7 @@
 
 #include "dem/neighbours.hpp"
 #include "helpers.hpp"
+#include "tests/support/files.hpp"
 
 namespace cf::dem {
 namespace {
@@ -132,8 +133,7 @@ std::vector<double> torque_history_lammps(double omega0, double eta_r, std::stri
   const double k_roll = 2.25 * k_n * roll_mu * roll_mu;  // k_r / R*^2
   const double inertia = 0.7 * m * roll_r * roll_r;      // I_r of two equal spheres, (7/5 m r^2) / 2
   const double gamma_roll = 2.0 * eta_r * std::sqrt(inertia * k_roll * reff * reff) / (reff * reff);
-  const auto dir = std::filesystem::temp_directory_path() / ("chuteflow_lmp_roll_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto dir = cf::test::fresh_dir("lmp_roll");
   std::ofstream(dir / "in.roll") << "units si\natom_style sphere\nboundary f f f\natom_modify map array\n"
                                     "comm_modify vel yes\nregion box block -0.01 0.01 -0.01 0.01 -0.01 0.02\n"
                                     "create_box 1 box\ncreate_atoms 1 single 0 0 0\n"

@@ -19,21 +19,18 @@
 #include "dem/release.hpp"
 #include "dem/run.hpp"
 #include "helpers.hpp"
+#include "tests/support/files.hpp"
+#include "tests/support/netcdf.hpp"
 
 namespace fs = std::filesystem;
 
 namespace cf::dem {
 namespace {
 
+using cf::test::fresh_dir;
+
 using test::Result;
 using test::run_shell;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_dem_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 using cf::test::run_cli;
 
@@ -54,7 +51,7 @@ void run_case(const std::vector<std::string>& overrides, const fs::path& dir, bo
 
 // A run to 0.06 s against one to 0.03 s resumed to 0.06 s: the same records to the bit.
 void expect_resume_repeats_the_run(const std::vector<std::string>& model, const std::string& name) {
-  const fs::path a = temp_dir(name + "full"), b = temp_dir(name + "halves");
+  const fs::path a = fresh_dir(name + "full"), b = fresh_dir(name + "halves");
   auto with = [&](double end_time) {
     std::vector<std::string> o = small(end_time);
     o.insert(o.end(), model.begin(), model.end());
@@ -110,7 +107,7 @@ TEST(BadInput, NamesTheKeyAndWhatIsAllowed) {
 }
 
 TEST(BadInput, ParticlesFileWithAMissingColumnOrOverlaps) {
-  const fs::path d = temp_dir("csv");
+  const fs::path d = fresh_dir("csv");
   auto error_of = [&](const std::string& text) {
     std::ofstream(d / "p.csv") << text;
     Particles p;
@@ -145,44 +142,40 @@ TEST(BadInput, ParticlesFileWithAMissingColumnOrOverlaps) {
 }
 
 TEST(Cli, DefaultCaseWritesEveryContractNameWithUnits) {
-  const fs::path d = temp_dir("cli");
+  const fs::path d = fresh_dir("cli");
   const Result r = run_cli("dem " CHUTEFLOW_SOURCE_DIR
                            "/cases/chiou40_P1_h80.toml --set output.end_time=0.3 "
                            "--set release.particles=300 --set dem.settle_max_time=0.3 --set output.vtk=true -q --out " +
                            d.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const nc::Reader nc(d / "dem.nc");
-  for (const char* v : {"time",
-                        "particle_id",
-                        "diameter",
-                        "mass",
-                        "x",
-                        "y",
-                        "z",
-                        "u",
-                        "v",
-                        "w",
-                        "omega_x",
-                        "omega_y",
-                        "omega_z",
-                        "s",
-                        "n",
-                        "contacts",
-                        "base_force_s",
-                        "base_force_y",
-                        "base_force_n",
-                        "active",
-                        "kinetic_energy",
-                        "mass_on_chute",
-                        "mass_retained",
-                        "front_s",
-                        "dam_force_s",
-                        "dam_force_y",
-                        "dam_force_n"}) {
-    ASSERT_TRUE(nc.has_var(v)) << v;
-    EXPECT_FALSE(nc.att_text(v, "units").empty()) << v;
-    EXPECT_FALSE(nc.att_text(v, "long_name").empty()) << v;
-  }
+  ASSERT_NO_FATAL_FAILURE(cf::test::expect_described(nc, {"time",
+                                                          "particle_id",
+                                                          "diameter",
+                                                          "mass",
+                                                          "x",
+                                                          "y",
+                                                          "z",
+                                                          "u",
+                                                          "v",
+                                                          "w",
+                                                          "omega_x",
+                                                          "omega_y",
+                                                          "omega_z",
+                                                          "s",
+                                                          "n",
+                                                          "contacts",
+                                                          "base_force_s",
+                                                          "base_force_y",
+                                                          "base_force_n",
+                                                          "active",
+                                                          "kinetic_energy",
+                                                          "mass_on_chute",
+                                                          "mass_retained",
+                                                          "front_s",
+                                                          "dam_force_s",
+                                                          "dam_force_y",
+                                                          "dam_force_n"}));
   EXPECT_EQ(nc.att_text("Conventions"), "CF-1.10");
   EXPECT_EQ(nc.att_double("particle_count"), 300.0);
   EXPECT_GT(nc.att_double("time_step"), 0.0);
@@ -204,7 +197,7 @@ TEST(Cli, DefaultCaseWritesEveryContractNameWithUnits) {
 }
 
 TEST(Cli, ARunawayParticleStopsWithExit3AndKeepsTheOutputs) {
-  const fs::path d = temp_dir("runaway");
+  const fs::path d = fresh_dir("runaway");
   // Two spheres released on the 40 degree incline exceed 0.3 m/s after about 0.05 s.
   std::ofstream(d / "p.csv") << "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n0.3,0,0.01,0,0,0,0,0,0,0.005\n"
                                 "0.306,0,0.01,0,0,0,0,0,0,0.005\n";
@@ -226,7 +219,7 @@ TEST(Cli, ARunawayParticleStopsWithExit3AndKeepsTheOutputs) {
 // The case cannot settle early (settle_energy 1e-12): unpolled it would run its 3 s of
 // settling, minutes here. The bound of 5 s only separates the two; the latency is printed.
 TEST(Cli, SigtermDuringTheSettlingStopsAtOnceAndWritesNothing) {
-  const fs::path d = temp_dir("sigterm");
+  const fs::path d = fresh_dir("sigterm");
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {

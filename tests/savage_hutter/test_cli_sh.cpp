@@ -8,25 +8,22 @@
 
 #include "core/netcdf.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
+#include "tests/support/netcdf.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using cf::test::fresh_dir;
+
 using Result = cf::test::CliResult;
 Result run(const std::string& args) { return cf::test::run_cli(args); }
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_sh_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 }  // namespace
 
 TEST(ShCli, BadInputExitsTwoNamingTheKey) {
-  const fs::path d = temp_dir("bad");
+  const fs::path d = fresh_dir("bad");
   const std::string out = " --out " + d.string() + " -q";
   struct Bad {
     std::string set, key;
@@ -61,7 +58,7 @@ TEST(ShCli, BadInputExitsTwoNamingTheKey) {
 }
 
 TEST(ShCli, DefaultCaseWritesTheContract) {
-  const fs::path d = temp_dir("run");
+  const fs::path d = fresh_dir("run");
   const Result r =
       run("sh --out " + d.string() +
           " -q --set output.end_time=0.1 --set output.interval=0.05 --set sh.cells_s=96 --set sh.cells_y=55");
@@ -76,11 +73,8 @@ TEST(ShCli, DefaultCaseWritesTheContract) {
   for (const char* v : {"b", "solid"}) EXPECT_EQ(f.var_dims(v), (std::vector<std::string>{"y", "s"})) << v;
   for (const char* v : {"mass", "mass_outflow", "mass_retained", "front_s", "time_step"})
     EXPECT_EQ(f.var_dims(v), std::vector<std::string>{"time"}) << v;
-  for (const char* v : {"s", "y", "X", "Z", "h", "u", "v", "froude", "b", "mass", "mass_outflow", "mass_retained",
-                        "front_s", "time_step"}) {
-    EXPECT_FALSE(f.att_text(v, "units").empty()) << v;
-    EXPECT_FALSE(f.att_text(v, "long_name").empty()) << v;
-  }
+  ASSERT_NO_FATAL_FAILURE(cf::test::expect_described(f, {"s", "y", "X", "Z", "h", "u", "v", "froude", "b", "mass",
+                                                         "mass_outflow", "mass_retained", "front_s", "time_step"}));
   EXPECT_EQ(f.att_text("Conventions"), "CF-1.10");
   const auto mass = f.get_double("mass");
   EXPECT_NEAR(mass[2], mass[0], 1e-12 * mass[0]);  // nothing leaves by 0.1 s
