@@ -72,8 +72,11 @@ int main(int argc, char** argv) {
   CompareArgs compare_args;
   std::function<int()> action;
 
-  // CASE, --out, --set, -v, -q on a subcommand; `what` names the positional.
-  auto common = [&](CLI::App* sub, const char* positional, const char* positional_help) {
+  // A subcommand with CASE (or the positional named `positional`; none if null), --out, --set,
+  // -v, -q, whose action is `run`.
+  auto add = [&](const char* name, const char* help, const char* positional, const char* positional_help,
+                 std::function<int()> run) {
+    CLI::App* sub = app.add_subcommand(name, help);
     if (positional) sub->add_option(positional, args.case_path, positional_help);
     sub->add_option("--out", args.out_dir, "output directory")->capture_default_str();
     sub->add_option("--set", args.overrides, "override a case key, e.g. --set dem.time_step=2e-5 (repeatable)")
@@ -81,63 +84,51 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     sub->add_flag("-v,--verbose", args.verbose, "more messages");
     sub->add_flag("-q,--quiet", args.quiet, "no progress and no messages but errors and warnings");
+    sub->callback([&action, run] { action = run; });
+    return sub;
   };
   const char* case_help = "case file (TOML); default: the embedded case chiou40_P1_h80";
-  auto on = [&](CLI::App* sub, std::function<int()> f) { sub->callback([&action, f] { action = f; }); };
 
-  auto* check = app.add_subcommand("check", "validate a case and print what follows from it");
-  common(check, "CASE", case_help);
-  on(check, [&] { return run_check(args); });
+  add("check", "validate a case and print what follows from it", "CASE", case_help, [&] { return run_check(args); });
 
   // Hidden (empty group): regenerates the key tables of docs/case-files.md (core/keys.hpp).
   std::string keys_file;
   auto* keys = app.add_subcommand("keys", "print the case-key tables, or FILE with its key blocks regenerated");
   keys->group("");
   keys->add_option("FILE", keys_file, "a Markdown file with <!-- keys SECTION --> blocks");
-  on(keys, [&] { return run_keys(keys_file); });
+  keys->callback([&] { action = [&] { return run_keys(keys_file); }; });
 
-  auto* geometry = app.add_subcommand("geometry", "write DIR/geometry.nc (profile, curvature, dam mask)");
-  common(geometry, "CASE", case_help);
-  on(geometry, [&] { return run_geometry(args); });
+  add("geometry", "write DIR/geometry.nc (profile, curvature, dam mask)", "CASE", case_help,
+      [&] { return run_geometry(args); });
+  add("dem", "run the discrete-element simulation (DIR/dem.nc)", "CASE", case_help, [&] {
+    return run_dem(args);
+  })->add_flag("--resume", args.resume, "continue from DIR/checkpoint.nc");
+  add("sh", "run the Savage-Hutter simulation (DIR/sh.nc)", "CASE", case_help, [&] { return run_sh(args); });
 
-  auto* dem = app.add_subcommand("dem", "run the discrete-element simulation (DIR/dem.nc)");
-  common(dem, "CASE", case_help);
-  dem->add_flag("--resume", args.resume, "continue from DIR/checkpoint.nc");
-  on(dem, [&] { return run_dem(args); });
-
-  auto* sh = app.add_subcommand("sh", "run the Savage-Hutter simulation (DIR/sh.nc)");
-  common(sh, "CASE", case_help);
-  on(sh, [&] { return run_sh(args); });
-
-  auto* compare = app.add_subcommand(
-      "compare",
-      "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from the files");
-  common(compare, nullptr, nullptr);
+  auto* compare = add("compare",
+                      "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from "
+                      "the files",
+                      nullptr, nullptr, [&] { return run_compare(args, compare_args); });
   compare->add_option("DIR", compare_args.dir, "run directory with dem.nc and sh.nc; compare.nc is written there");
   compare->add_option("--dem", compare_args.dem_file, "DEM output (default DIR/dem.nc)");
   compare->add_option("--sh", compare_args.sh_file, "SH output (default DIR/sh.nc)");
   compare->add_flag("--allow-running", compare_args.allow_running,
                     "accept inputs whose status is still \"running\" (a run in progress or killed)");
-  on(compare, [&] { return run_compare(args, compare_args); });
 
-  auto* report = app.add_subcommand("report", "write DIR/report.html and DIR/figures/ from the netCDF outputs");
-  common(report, nullptr, nullptr);
-  report->add_option("DIR", args.out_dir, "run directory");
-  on(report, [&] { return run_report(args); });
+  add("report", "write DIR/report.html and DIR/figures/ from the netCDF outputs", nullptr, nullptr, [&] {
+    return run_report(args);
+  })->add_option("DIR", args.out_dir, "run directory");
+  add("paired", "run dem and sh on one case, then compare and report", "CASE", case_help, [&] {
+    return run_paired(args);
+  })->add_flag("--force", args.force, "redo finished parts");
 
-  auto* paired = app.add_subcommand("paired", "run dem and sh on one case, then compare and report");
-  common(paired, "CASE", case_help);
-  paired->add_flag("--force", args.force, "redo finished parts");
-  on(paired, [&] { return run_paired(args); });
-
-  auto* sweep = app.add_subcommand("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)");
-  common(sweep, "SWEEP", "sweep file (TOML): a base case and parameter lists");
+  auto* sweep = add("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)", "SWEEP",
+                    "sweep file (TOML): a base case and parameter lists", [&] { return run_sweep(args); });
   sweep->add_flag("--force", args.force, "redo finished runs");
   sweep
       ->add_option("--emit", args.emit,
                    "slurm: write DIR/sweep.slurm (a job array, one paired run per task) instead of running")
       ->check(CLI::IsMember({"slurm"}));
-  on(sweep, [&] { return run_sweep(args); });
 
   try {
     app.parse(argc, argv);

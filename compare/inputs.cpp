@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -59,22 +60,35 @@ void check_same_geometry(const Case& a, const Case& b, const std::string& an, co
         fmt::format("{} and {} are from different cases (geometry differs): {}", an, bn, fmt::join(diff, "; ")));
 }
 
+// What both inputs share: the open file with its contract variables, the stored case, and the
+// series time (not empty, increasing), mass_retained and front_s.
+template <class Input>
+Input open_input(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                 std::span<const nc::Var* const> required, std::string_view what,
+                 std::array<const nc::Var*, 3> time_retained_front) {
+  Input in;
+  in.file = std::make_unique<nc::Reader>(path);
+  const nc::Reader& f = *in.file;
+  require_variables(f, required, what);
+  in.kase = stored_case(f, overrides);
+  const auto [time, retained, front] = time_retained_front;
+  in.time = f.get_double(time->name);
+  in.mass_retained = f.get_double(retained->name);
+  in.front_s = f.get_double(front->name);
+  if (in.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
+  if (!std::is_sorted(in.time.begin(), in.time.end()))
+    throw InputError(fmt::format("{}: time is not increasing", path.string()));
+  return in;
+}
+
 DemInput open_dem(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  DemInput d;
-  d.file = std::make_unique<nc::Reader>(path);
+  DemInput d = open_input<DemInput>(path, overrides, dem_required, "DEM output (dem.nc)",
+                                    {&dem_nc::time, &dem_nc::mass_retained, &dem_nc::front_s});
   const nc::Reader& f = *d.file;
-  require_variables(f, dem_required, "DEM output (dem.nc)");
-  d.kase = stored_case(f, overrides);
   d.particles = f.dim(dem_nc::dim_particle);
-  d.time = f.get_double(dem_nc::time.name);
   d.mass = f.get_double(dem_nc::mass.name);
   d.radius = f.get_double(dem_nc::diameter.name);
   for (double& r : d.radius) r *= 0.5;
-  d.mass_retained = f.get_double(dem_nc::mass_retained.name);
-  d.front_s = f.get_double(dem_nc::front_s.name);
-  if (d.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
-  if (!std::is_sorted(d.time.begin(), d.time.end()))
-    throw InputError(fmt::format("{}: time is not increasing", path.string()));
   for (const auto* v : {&d.mass_retained, &d.front_s})
     if (v->size() != d.time.size())
       throw InputError(fmt::format("{}: mass_retained and front_s must be on the time dimension", path.string()));
@@ -118,19 +132,11 @@ void read_snapshot(const DemInput& d, const Chute& chute, std::size_t k, Particl
 }
 
 ShInput open_sh(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  ShInput sh;
-  sh.file = std::make_unique<nc::Reader>(path);
+  ShInput sh = open_input<ShInput>(path, overrides, sh_required, "Savage-Hutter output (sh.nc)",
+                                   {&sh_nc::time, &sh_nc::mass_retained, &sh_nc::front_s});
   const nc::Reader& f = *sh.file;
-  require_variables(f, sh_required, "Savage-Hutter output (sh.nc)");
-  sh.kase = stored_case(f, overrides);
-  sh.time = f.get_double(sh_nc::time.name);
   sh.grid.s = f.get_double(grid_nc::s.name);
   sh.grid.y = f.get_double(grid_nc::y.name);
-  sh.mass_retained = f.get_double(sh_nc::mass_retained.name);
-  sh.front_s = f.get_double(sh_nc::front_s.name);
-  if (sh.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
-  if (!std::is_sorted(sh.time.begin(), sh.time.end()))
-    throw InputError(fmt::format("{}: time is not increasing", path.string()));
   if (sh.grid.s.size() < 2 || sh.grid.y.empty())
     throw InputError(fmt::format("{}: the grid needs at least 2 cells along s and 1 across", path.string()));
   const auto& ch = sh.kase.chute;

@@ -73,8 +73,12 @@ void apply_override(Case& c, const std::string& assignment) {
 
 constexpr double max_records = 1e6;  // output records of one run (each holds every particle or cell)
 
-void read_chute(Case& c) {
-  SectionReader r(c, case_keys::chute);
+void read_top(Case& c, SectionReader& r) {
+  c.name = r.text("name");
+  c.description = r.text("description");
+}
+
+void read_chute(Case& c, SectionReader& r) {
   auto& p = c.chute;
   p.shape = r.choice("shape") == "plane" ? ChuteShape::plane : ChuteShape::profile;
   p.inclination_deg = r.real("inclination_deg");
@@ -93,11 +97,9 @@ void read_chute(Case& c) {
   }
   p.width = r.real("width");
   p.side_walls = r.flag("side_walls");
-  r.finish();
 }
 
-void read_release(Case& c) {
-  SectionReader r(c, case_keys::release);
+void read_release(Case& c, SectionReader& r) {
   auto& p = c.release;
   const ProfileDefaults d = table1_defaults(c.chute.inclination_deg);
   p.kind = r.choice("kind") == "cap" ? ReleaseKind::cap : ReleaseKind::particles;
@@ -124,14 +126,9 @@ void read_release(Case& c) {
              fmt::format("the cap (radius {} m) must lie on the incline, s in [0, {}] m; it spans [{}, {}] m",
                          c.cap.radius, c.chute.upper_length, lo, hi));
   }
-  r.finish();
 }
 
-void read_dam(Case& c) {
-  auto& table = c.raw.as_table();
-  c.dam.present = table.count("dam") > 0;
-  if (!c.dam.present) return;
-  SectionReader r(c, case_keys::dam);
+void read_dam(Case& c, SectionReader& r) {
   auto& p = c.dam;
   p.position = r.real("position");
   p.height = r.real("height");
@@ -147,11 +144,9 @@ void read_dam(Case& c) {
       r.fail("position", fmt::format("the dam [{}, {}] m overlaps the cap [{}, {}] m", p.position,
                                      p.position + p.thickness, lo, hi));
   }
-  r.finish();
 }
 
-void read_material(Case& c) {
-  SectionReader r(c, case_keys::material);
+void read_material(Case& c, SectionReader& r) {
   auto& p = c.material;
   p.density = r.real("density");
   p.diameter_min = r.real("diameter_min");
@@ -166,11 +161,9 @@ void read_material(Case& c) {
                                              p.internal_friction_deg));
   p.restitution = r.real("restitution");
   p.bulk_solid_fraction = r.real("bulk_solid_fraction");
-  r.finish();
 }
 
-void read_output(Case& c) {
-  SectionReader r(c, case_keys::output);
+void read_output(Case& c, SectionReader& r) {
   auto& p = c.output;
   p.end_time = r.real("end_time");
   p.interval = r.real("interval");
@@ -182,7 +175,6 @@ void read_output(Case& c) {
   p.rest_speed = r.real("rest_speed");
   p.checkpoint_interval = r.real("checkpoint_interval");
   p.vtk = r.flag("vtk");
-  r.finish();
 }
 
 Case read_case(TomlValue raw, std::string source, const std::vector<std::string>& overrides) {
@@ -200,15 +192,19 @@ Case read_case(TomlValue raw, std::string source, const std::vector<std::string>
                       "[output], [dem], [sh], [compare]",
                       c.source, k));
   }
-  SectionReader top(c, case_keys::top);
-  c.name = top.text("name");
-  c.description = top.text("description");
-  top.finish();
-  read_chute(c);
-  read_release(c);
-  read_dam(c);
-  read_material(c);
-  read_output(c);
+  // Each section's keys read and checked, then anything else in it refused (SectionReader::finish).
+  auto section = [&c](const KeyTable& keys, void (*read)(Case&, SectionReader&)) {
+    SectionReader r(c, keys);
+    read(c, r);
+    r.finish();
+  };
+  section(case_keys::top, read_top);
+  section(case_keys::chute, read_chute);
+  section(case_keys::release, read_release);
+  c.dam.present = c.raw.as_table().count("dam") > 0;
+  if (c.dam.present) section(case_keys::dam, read_dam);
+  section(case_keys::material, read_material);
+  section(case_keys::output, read_output);
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace cf {
 
@@ -79,22 +80,15 @@ std::string integer_interval(const Range& r) {
 }
 
 const char* type_word(KeyType t) {
-  switch (t) {
-    case KeyType::real:
-      return "number";
-    case KeyType::integer:
-      return "integer";
-    case KeyType::boolean:
-      return "bool";
-    case KeyType::string:
-      return "string";
-    case KeyType::choice:
-      return "choice";
-    case KeyType::reals:
-      return "numbers";
-    case KeyType::real_or_word:
-      return "number or word";
-  }
+  static constexpr std::pair<KeyType, const char*> words[] = {{KeyType::real, "number"},
+                                                              {KeyType::integer, "integer"},
+                                                              {KeyType::boolean, "bool"},
+                                                              {KeyType::string, "string"},
+                                                              {KeyType::choice, "choice"},
+                                                              {KeyType::reals, "numbers"},
+                                                              {KeyType::real_or_word, "number or word"}};
+  for (const auto& [type, word] : words)
+    if (type == t) return word;
   return "";
 }
 

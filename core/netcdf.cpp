@@ -321,32 +321,35 @@ std::vector<std::string> Reader::var_dims(std::string_view name) const {
   return out;
 }
 
-std::vector<double> Reader::get_double(std::string_view name) const {
+// A buffer of count[0] x count[1] x ... values filled by `get` (not called when empty).
+template <class T, class Get>
+static std::vector<T> read_values(const std::vector<std::size_t>& count, Get&& get) {
   std::size_t n = 1;
-  for (const auto& d : var_dims(name)) n *= dim(d);
-  std::vector<double> out(n);
-  if (n > 0) check(nc_get_var_double(ncid_, varid(name), out.data()), fmt::format("read {}", name));
+  for (auto c : count) n *= c;
+  std::vector<T> out(n);
+  if (n > 0) get(out.data());
   return out;
+}
+
+std::vector<double> Reader::get_double(std::string_view name) const {
+  std::vector<std::size_t> count;
+  for (const auto& d : var_dims(name)) count.push_back(dim(d));
+  return read_values<double>(
+      count, [&](double* out) { check(nc_get_var_double(ncid_, varid(name), out), fmt::format("read {}", name)); });
 }
 
 std::vector<double> Reader::get_double(std::string_view name, const std::vector<std::size_t>& start,
                                        const std::vector<std::size_t>& count) const {
-  std::size_t n = 1;
-  for (auto c : count) n *= c;
-  std::vector<double> out(n);
-  if (n > 0)
-    check(nc_get_vara_double(ncid_, varid(name), start.data(), count.data(), out.data()), fmt::format("read {}", name));
-  return out;
+  return read_values<double>(count, [&](double* out) {
+    check(nc_get_vara_double(ncid_, varid(name), start.data(), count.data(), out), fmt::format("read {}", name));
+  });
 }
 
 std::vector<float> Reader::get_float(std::string_view name, const std::vector<std::size_t>& start,
                                      const std::vector<std::size_t>& count) const {
-  std::size_t n = 1;
-  for (auto c : count) n *= c;
-  std::vector<float> out(n);
-  if (n > 0)
-    check(nc_get_vara_float(ncid_, varid(name), start.data(), count.data(), out.data()), fmt::format("read {}", name));
-  return out;
+  return read_values<float>(count, [&](float* out) {
+    check(nc_get_vara_float(ncid_, varid(name), start.data(), count.data(), out), fmt::format("read {}", name));
+  });
 }
 
 static std::string read_text_att(int ncid, int varid, std::string_view att_name) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "core/case.hpp"
 #include "core/error.hpp"
@@ -141,22 +142,13 @@ void SectionReader::fail(std::string_view key, std::string_view message) const {
 }
 
 static const char* type_name(const TomlValue& v) {
-  switch (v.type()) {
-    case toml::value_t::boolean:
-      return "a boolean";
-    case toml::value_t::integer:
-      return "an integer";
-    case toml::value_t::floating:
-      return "a number";
-    case toml::value_t::string:
-      return "a string";
-    case toml::value_t::array:
-      return "an array";
-    case toml::value_t::table:
-      return "a table";
-    default:
-      return "a date or time";
-  }
+  static constexpr std::pair<toml::value_t, const char*> names[] = {
+      {toml::value_t::boolean, "a boolean"}, {toml::value_t::integer, "an integer"},
+      {toml::value_t::floating, "a number"}, {toml::value_t::string, "a string"},
+      {toml::value_t::array, "an array"},    {toml::value_t::table, "a table"}};
+  for (const auto& [type, name] : names)
+    if (type == v.type()) return name;
+  return "a date or time";
 }
 
 double SectionReader::get_double(std::string_view key, double fallback, Range range, std::string_view unit) {
