@@ -73,8 +73,11 @@ int main(int argc, char** argv) {
   CompareArgs compare_args;
   std::function<int()> action;
 
-  // CASE, --out, --set, -v, -q on a subcommand; `what` names the positional.
-  auto common = [&](CLI::App* sub, const char* positional, const char* positional_help) {
+  // A subcommand with CASE (or the positional named `positional`; none if null), --out, --set,
+  // -v, -q, whose action is `run`.
+  auto add = [&](const char* name, const char* help, const char* positional, const char* positional_help,
+                 std::function<int()> run) {
+    CLI::App* sub = app.add_subcommand(name, help);
     if (positional) sub->add_option(positional, args.case_path, positional_help);
     sub->add_option("--out", args.out_dir, "output directory")->capture_default_str();
     sub->add_option("--set", args.overrides, "override a case key, e.g. --set dem.time_step=2e-5 (repeatable)")
@@ -82,69 +85,55 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     sub->add_flag("-v,--verbose", args.verbose, "more messages");
     sub->add_flag("-q,--quiet", args.quiet, "no progress and no messages but errors and warnings");
+    sub->callback([&action, run] { action = run; });
+    return sub;
   };
   const char* case_help = "case file (TOML); default: the embedded case chiou40_P1_h80";
-  auto on = [&](CLI::App* sub, std::function<int()> f) { sub->callback([&action, f] { action = f; }); };
   auto with = [&](CLI::App* sub) {
     sub->add_option("--with", args.fragments,
                     "merge a case fragment (TOML sections of keys, e.g. closure.toml) over the case, before --set "
                     "(repeatable)")
         ->type_name("FILE")
         ->allow_extra_args(false);
+    return sub;
   };
 
-  auto* check = app.add_subcommand("check", "validate a case and print what follows from it");
-  common(check, "CASE", case_help);
-  with(check);
-  on(check, [&] { return run_check(args); });
+  with(add("check", "validate a case and print what follows from it", "CASE", case_help,
+           [&] { return run_check(args); }));
 
   // Hidden (empty group): regenerates the key tables of docs/case-files.md (core/keys.hpp).
   std::string keys_file;
   auto* keys = app.add_subcommand("keys", "print the case-key tables, or FILE with its key blocks regenerated");
   keys->group("");
   keys->add_option("FILE", keys_file, "a Markdown file with <!-- keys SECTION --> blocks");
-  on(keys, [&] { return run_keys(keys_file); });
+  keys->callback([&] { action = [&] { return run_keys(keys_file); }; });
 
-  auto* geometry = app.add_subcommand("geometry", "write DIR/geometry.nc (profile, curvature, dam mask)");
-  common(geometry, "CASE", case_help);
-  with(geometry);
-  on(geometry, [&] { return run_geometry(args); });
+  with(add("geometry", "write DIR/geometry.nc (profile, curvature, dam mask)", "CASE", case_help,
+           [&] { return run_geometry(args); }));
+  with(add("dem", "run the discrete-element simulation (DIR/dem.nc)", "CASE", case_help, [&] {
+    return run_dem(args);
+  }))->add_flag("--resume", args.resume, "continue from DIR/checkpoint.nc");
+  with(add("sh", "run the Savage-Hutter simulation (DIR/sh.nc)", "CASE", case_help, [&] { return run_sh(args); }));
 
-  auto* dem = app.add_subcommand("dem", "run the discrete-element simulation (DIR/dem.nc)");
-  common(dem, "CASE", case_help);
-  with(dem);
-  dem->add_flag("--resume", args.resume, "continue from DIR/checkpoint.nc");
-  on(dem, [&] { return run_dem(args); });
-
-  auto* sh = app.add_subcommand("sh", "run the Savage-Hutter simulation (DIR/sh.nc)");
-  common(sh, "CASE", case_help);
-  with(sh);
-  on(sh, [&] { return run_sh(args); });
-
-  auto* compare = app.add_subcommand(
-      "compare",
-      "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from the files");
-  common(compare, nullptr, nullptr);
+  auto* compare = add("compare",
+                      "depth-average the DEM onto the SH grid and compare (DIR/compare.nc); the case is read from "
+                      "the files",
+                      nullptr, nullptr, [&] { return run_compare(args, compare_args); });
   compare->add_option("DIR", compare_args.dir, "run directory with dem.nc and sh.nc; compare.nc is written there");
   compare->add_option("--dem", compare_args.dem_file, "DEM output (default DIR/dem.nc)");
   compare->add_option("--sh", compare_args.sh_file, "SH output (default DIR/sh.nc)");
   compare->add_flag("--allow-running", compare_args.allow_running,
                     "accept inputs whose status is still \"running\" (a run in progress or killed)");
-  on(compare, [&] { return run_compare(args, compare_args); });
 
-  auto* report = app.add_subcommand("report", "write DIR/report.html and DIR/figures/ from the netCDF outputs");
-  common(report, nullptr, nullptr);
-  report->add_option("DIR", args.out_dir, "run directory");
-  on(report, [&] { return run_report(args); });
-
-  auto* paired = app.add_subcommand("paired", "run dem and sh on one case, then compare and report");
-  common(paired, "CASE", case_help);
-  with(paired);
+  add("report", "write DIR/report.html and DIR/figures/ from the netCDF outputs", nullptr, nullptr, [&] {
+    return run_report(args);
+  })->add_option("DIR", args.out_dir, "run directory");
+  auto* paired = with(add("paired", "run dem and sh on one case, then compare and report", "CASE", case_help,
+                          [&] { return run_paired(args); }));
   paired->add_flag("--force", args.force, "redo finished parts");
   paired->add_flag("--closure", args.closure,
                    "also fit the closure to the DEM (chuteflow closure) and run SH with it in DIR/closure/ (sh.nc, "
                    "compare.nc); the report compares both SH runs");
-  on(paired, [&] { return run_paired(args); });
 
   std::string closure_dir;
   auto* closure = app.add_subcommand(
@@ -152,16 +141,15 @@ int main(int argc, char** argv) {
   closure->add_option("DIR", closure_dir, "run directory with compare.nc");
   closure->add_flag("-v,--verbose", args.verbose, "more messages");
   closure->add_flag("-q,--quiet", args.quiet, "no messages but errors and warnings");
-  on(closure, [&] { return run_closure(args, closure_dir); });
+  closure->callback([&] { action = [&] { return run_closure(args, closure_dir); }; });
 
-  auto* sweep = app.add_subcommand("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)");
-  common(sweep, "SWEEP", "sweep file (TOML): a base case and parameter lists");
+  auto* sweep = add("sweep", "paired runs over lists of case keys (DIR/summary.csv, summary.html)", "SWEEP",
+                    "sweep file (TOML): a base case and parameter lists", [&] { return run_sweep(args); });
   sweep->add_flag("--force", args.force, "redo finished runs");
   sweep
       ->add_option("--emit", args.emit,
                    "slurm: write DIR/sweep.slurm (a job array, one paired run per task) instead of running")
       ->check(CLI::IsMember({"slurm"}));
-  on(sweep, [&] { return run_sweep(args); });
 
   try {
     app.parse(argc, argv);

@@ -16,11 +16,14 @@
 
 #include "core/netcdf.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace cf::dem {
 namespace {
+
+using cf::test::fresh_dir;
 
 bool have_lammps() {
   const char* path = std::getenv("PATH");
@@ -31,7 +34,8 @@ bool have_lammps() {
 }
 
 const std::string small =
-    " --set release.particles=300 --set output.end_time=0.04 --set output.interval=0.01 --set dem.rolling=free";
+    " --set release.particles=300 --set output.end_time=0.04 --set output.interval=0.01 --set dem.rolling=free "
+    "--set dem.rolling_resistance=none";
 
 // Every variable: its dimensions (name = length) and units.
 std::map<std::string, std::string> contract(const fs::path& file) {
@@ -73,13 +77,6 @@ double mean_s(const fs::path& file) {
     mass += m[i];
   }
   return sum / mass;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("chuteflow_lammps_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // Centre-of-mass travel along s of the small cap on both engines from the same grains (ours,
