@@ -16,6 +16,7 @@
 #include "core/netcdf_compare.hpp"
 #include "synthetic.hpp"
 #include "tests/support/cli.hpp"
+#include "tests/support/files.hpp"
 
 namespace cf::closure {
 namespace {
@@ -79,7 +80,7 @@ fs::path write_synthetic(const fs::path& dir) {
 }
 
 TEST(Closure, RecoversTheFiveParametersOfAKnownLaw) {
-  const fs::path dir = test::temp_dir("closure_fit");
+  const test::TempDir dir("closure_fit");
   write_synthetic(dir);
   RunOptions o;
   o.log = Log::detect(Verbosity::quiet);
@@ -106,13 +107,12 @@ TEST(Closure, RecoversTheFiveParametersOfAKnownLaw) {
   EXPECT_TRUE(fs::is_regular_file(dir / "closure.nc"));
   const auto check = test::run_cli("check --with " + (dir / "closure.toml").string());
   EXPECT_EQ(check.code, 0) << check.out;
-  fs::remove_all(dir);
 }
 
 TEST(Closure, LeastSquaresAloneIsPulledByTheOutliers) {
   // The same samples without the robust pass: the outliers (mu + 0.5) bias tan(delta2)-ish
   // parameters well beyond 2 %, so the test above does exercise the Cauchy loss.
-  const fs::path dir = test::temp_dir("closure_ls");
+  const test::TempDir dir("closure_ls");
   const Measurement m = measure(write_synthetic(dir));
   FitOptions lsq;
   lsq.min_scale = 1e3;  // a Cauchy scale this large is least squares
@@ -122,12 +122,10 @@ TEST(Closure, LeastSquaresAloneIsPulledByTheOutliers) {
       std::max({std::abs(l.delta1_deg / truth.delta1_deg - 1), std::abs(l.delta2_deg / truth.delta2_deg - 1),
                 std::abs(l.beta / truth.beta - 1), std::abs(l.L / truth.L - 1), std::abs(l.gamma / truth.gamma - 1)});
   EXPECT_GT(worst, 0.02);
-  fs::remove_all(dir);
 }
 
 TEST(Closure, BadInputExitsTwoNamingTheFile) {
-  const fs::path dir = test::temp_dir("closure_bad");
-  fs::create_directories(dir);
+  const test::TempDir dir("closure_bad");
   auto r = test::run_cli("closure " + dir.string());
   EXPECT_EQ(r.code, exit_bad_input) << r.out;
   EXPECT_NE(r.out.find((dir / "compare.nc").string()), std::string::npos) << r.out;
@@ -143,7 +141,6 @@ TEST(Closure, BadInputExitsTwoNamingTheFile) {
   EXPECT_EQ(r.code, exit_bad_input) << r.out;
   EXPECT_NE(r.out.find("frag.toml"), std::string::npos) << r.out;
   EXPECT_EQ(test::run_cli("closure --help").code, 0);
-  fs::remove_all(dir);
 }
 
 }  // namespace
