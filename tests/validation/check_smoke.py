@@ -22,7 +22,7 @@ from netCDF4 import Dataset
 
 HEADINGS = ["## 1. 40° P1, 80 mm dam", "## 2. 45° P2, dams of 20, 40 and 80 mm", "## 3. Sensitivities",
             "## 4. Where the depth-integrated model breaks down", "## 5. The two Savage–Hutter obstacle treatments",
-            "## 6. Cost", "## Where this code disagrees with the paper"]
+            "## 6. Cost", "## 7. Rheology or depth-averaging", "## Where this code disagrees with the paper"]
 
 
 def fail(msg):

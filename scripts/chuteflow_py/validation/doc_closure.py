@@ -40,6 +40,8 @@ def section7(c):
     L = ["## " + SECTIONS[6], "", "One DEM, two Savage–Hutter runs: the case's friction and the Pouliquen–Forterre "
          "law fitted to the DEM's basal friction (`chuteflow paired --closure`, docs/closure.md). The fitted law "
          "changes the rheology; what remains between the second SH run and the DEM is the depth-averaging.", ""]
+    if c.smoke:
+        return L + ["Not in the smoke campaign: its runs are too small to fit a closure.", ""]
     for label, name in CASES:
         r = c.run(name)
         if r is None:
