@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""ctest validate_calibration_choice: the rule that freezes phi and delta
-(chuteflow_py.validation.campaign.choose_friction) on hand-made grids with known answers, and the
-smoke reduction of the sweep files.
+"""ctest validate_calibration_choice: the rule that freezes the rolling friction mu_r
+(chuteflow_py.validation.campaign.choose_rolling_friction) on hand-made sweeps with known answers,
+and the smoke reduction of the sweep files.
 
     PYTHONPATH=SOURCE_DIR/scripts /usr/bin/python3 tests/validation/check_calibration.py SOURCE_DIR
 """
@@ -18,21 +18,40 @@ def expect(cond, msg):
 
 def main(src):
     from chuteflow_py.validation import campaign as vc
-    # 1. a grid point within the paper's ±1.5 points of 17.5 % is taken as it is.
-    g = [(30.0, 20.0, 5.0, "a"), (30.0, 24.0, 16.4, "b"), (38.0, 20.0, 12.0, "c"), (38.0, 24.0, 30.0, "d")]
-    f = vc.choose_friction(g)
-    expect(f["method"] == "grid point" and f["run"] == "b", f"nearest grid point: {f}")
-    # 2. none within 1.5: delta interpolated linearly where two points of one phi bracket 17.5 %:
-    #    phi 30: 10 % at 20 deg, 25 % at 24 deg -> 20 + 7.5 / 15 * 4 = 22.0 deg.
-    g = [(30.0, 20.0, 10.0, "a"), (30.0, 24.0, 25.0, "b"), (38.0, 20.0, 30.0, "c"), (38.0, 24.0, 40.0, "d")]
-    f = vc.choose_friction(g)
-    expect(f["method"] == "interpolated in delta" and f["internal_friction_deg"] == 30.0
-           and abs(f["basal_friction_deg"] - 22.0) < 1e-9, f"interpolation: {f}")
-    # 3. nothing brackets it: the nearest point, flagged.
-    g = [(30.0, 20.0, 1.0, "a"), (30.0, 24.0, 2.0, "b")]
-    f = vc.choose_friction(g)
-    expect("not bracketed" in f["method"] and f["run"] == "b", f"not bracketed: {f}")
-    expect(vc.choose_friction([(30.0, 20.0, None, "a")]) is None, "no finished point gives no choice")
+    choose = vc.choose_rolling_friction
+    # 1. a grid point within the paper's ±1.5 points of 17.5 % is taken as it is, the nearest one
+    #    (16.8 and 18.6 are both within; 16.8 is 0.7 away, 18.6 is 1.1), whatever the order given.
+    g = [(0.3, 18.6, "c"), (0.1, 11.0, "a"), (0.2, 16.8, "b")]
+    f = choose(g)
+    expect(f["method"] == "grid point" and f["run"] == "b" and f["rolling_friction"] == 0.2, f"grid point: {f}")
+    # 2. none within 1.5: mu_r interpolated linearly between the neighbours that bracket 17.5 %:
+    #    12 % at 0.1, 22 % at 0.2 -> 0.1 + 5.5 / 10 * 0.1 = 0.155.
+    g = [(0.1, 12.0, "a"), (0.2, 22.0, "b"), (0.3, 30.0, "c")]
+    f = choose(g)
+    expect(f["method"].startswith("interpolated") and abs(f["rolling_friction"] - 0.155) < 1e-12
+           and "a (12.00 %)" in f["between"] and "b (22.00 %)" in f["between"], f"interpolation: {f}")
+    # Non-monotone: 10 / 25 / 12 % brackets 17.5 twice (0.1-0.2 and 0.2-0.3); the bracket with the
+    #    nearer end points (|10-17.5| + |25-17.5| = 15 against 7.5 + 5.5 = 13) is 0.2-0.3:
+    #    0.2 + (17.5 - 25) / (12 - 25) * 0.1 = 0.2577 -> 0.258.
+    f = choose([(0.1, 10.0, "a"), (0.2, 25.0, "b"), (0.3, 12.0, "c")])
+    expect(f["method"].startswith("interpolated") and f["rolling_friction"] == 0.258, f"two brackets: {f}")
+    # 3. nothing brackets it: the nearest point, flagged (a sweep all below 17.5).
+    f = choose([(0.1, 5.0, "a"), (0.2, 9.0, "b"), (0.3, 12.0, "c")])
+    expect("not bracketed" in f["method"] and f["run"] == "c" and f["rolling_friction"] == 0.3, f"not bracketed: {f}")
+    # An unfinished point (None, NaN) is not a point; none finished gives no choice.
+    f = choose([(0.1, None, "a"), (0.2, float("nan"), "b"), (0.3, 17.0, "c")])
+    expect(f["method"] == "grid point" and f["run"] == "c", f"unfinished points skipped: {f}")
+    expect(choose([(0.1, None, "a")]) is None, "no finished point gives no choice")
+    # The frozen value is what every later case gets, as the one calibrated key.
+    expect(vc.frozen_overrides({"rolling_friction": 0.155}) == ["dem.rolling_friction=0.155"], "frozen overrides")
+    # frozen.toml round trip: the choice and the sweep read back as written.
+    with tempfile.TemporaryDirectory() as d:
+        pts = [(0.1, 12.0, "a"), (0.2, 22.0, "b"), (0.3, float("nan"), "c")]
+        path = os.path.join(d, "frozen.toml")
+        vc.write_frozen(path, choose(pts), pts)
+        fz = vc.read_frozen(path)
+        expect(fz["rolling_friction"] == 0.155 and fz["grid"]["a"] == [0.1, 12.0] and len(fz["grid"]) == 3,
+               f"frozen.toml: {fz}")
     # The smoke reduction keeps two runs of every sweep file and resolves the base path.
     with tempfile.TemporaryDirectory() as d:
         for name in ("calibration_40P1.toml", "dam_height_45P2.toml", "normal_stiffness.toml",
@@ -42,7 +61,8 @@ def main(src):
             base, runs = vc.sweep_runs(small)
             expect(len(runs) == 2 and os.path.isfile(base), f"{name}: {len(runs)} runs, base {base}")
     base, runs = vc.sweep_runs(os.path.join(src, "cases", "sweeps", "calibration_40P1.toml"))
-    expect(len(runs) == 4, f"calibration grid: {len(runs)} runs, expected 2 x 2")
+    expect(len(runs) >= 2 and all(len(r) == 1 and r[0].startswith(vc.CALIBRATED + "=") for r in runs),
+           f"calibration sweep: one parameter, {vc.CALIBRATED}: {runs}")
     # When a cumulative series (mass over the dam top) reaches 99 % of its final value.
     from chuteflow_py.validation import measure as vm
     expect(vm.settled_by([0.0, 1.0, 2.0, 3.0], [0.0, 5.0, 9.95, 10.0]) == 2.0, "settled_by: 99 % at t = 2")

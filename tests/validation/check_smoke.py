@@ -4,8 +4,11 @@ a temporary directory and check what it wrote:
 - exit 0; OUT/doc/validation.md with the run time at the top and every section heading of
   issue #8 (1-6) plus the summary of disagreements;
 - every figure the document references exists and is a PNG; no figure or section failed;
-- the calibration froze phi and delta in calibration/frozen.toml and every later run's DEM
-  used exactly those values (no per-case tuning);
+- section 1 calibrates the rolling friction mu_r (its table, the rule, the link to
+  docs/retained-mass.md, the friction angles' finding as a sentence); one SH dam treatment: no
+  topography run, column or threshold;
+- the calibration froze mu_r (dem.rolling_friction) in calibration/frozen.toml and every later
+  run's DEM used exactly that value with the EPSD rolling resistance (no per-case tuning);
 - docs/validation.md of the source tree was not touched (the smoke writes to its own folder).
 
     /usr/bin/python3 tests/validation/check_smoke.py SOURCE_DIR CHUTEFLOW_EXE
@@ -21,7 +24,8 @@ import tomllib
 from netCDF4 import Dataset
 
 HEADINGS = ["## 1. 40° P1, 80 mm dam", "## 2. 45° P2, dams of 20, 40 and 80 mm", "## 3. Sensitivities",
-            "## 4. Where the depth-integrated model breaks down", "## 5. The two Savage–Hutter obstacle treatments",
+            "## 4. Where the depth-integrated model breaks down",
+            "## 5. The Savage–Hutter dam: a bed step of its true height",
             "## 6. Cost", "## Where this code disagrees with the paper"]
 
 
@@ -48,6 +52,16 @@ def check_doc(doc_dir):
         if bad in text:
             line = next(x for x in text.splitlines() if bad in x)
             fail(f"the smoke document has a failure: {line}")
+    sec1 = text[pos[0]:pos[1]]
+    for must in ("### Calibration of the rolling friction mu_r", "| run | mu_r | DEM retained | SH retained |",
+                 "`choose_rolling_friction`", "docs/retained-mass.md", "5.9–6.8 %", "1_calibration.png"):
+        if must not in sec1:
+            fail(f"section 1 lacks {must!r}")
+    if "**mu_r = " not in text[:pos[0]]:
+        fail("the header does not state the frozen mu_r")
+    for gone in ("SH topography", "SH (topography)", "topography treatment", "obstacle treatments are equally"):
+        if gone in text:
+            fail(f"the document still compares a second SH obstacle treatment: {gone!r}")
     figs = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
     if len(figs) < 20:
         fail(f"only {len(figs)} figures referenced")
@@ -64,17 +78,22 @@ def check_doc(doc_dir):
 def check_frozen(out):
     with open(os.path.join(out, "calibration", "frozen.toml"), "rb") as f:
         fz = tomllib.load(f)
+    if not (isinstance(fz.get("rolling_friction"), float) and fz.get("method")):
+        fail(f"calibration/frozen.toml has no rolling_friction and method: {fz}")
     checked = 0
     for root, _, files in os.walk(out):
+        if "topography" in root:
+            fail(f"{root}: a topography run (the SH treatments are one; the plan runs each case once)")
         if "dem.nc" not in files or os.path.basename(os.path.dirname(root)) == "calibration":
             continue
         with Dataset(os.path.join(root, "dem.nc")) as d:
-            mat = tomllib.loads(d.getncattr("case"))["material"]
-        for k in ("internal_friction_deg", "basal_friction_deg"):
-            if abs(mat[k] - fz[k]) > 1e-12:
-                fail(f"{root}: material.{k} = {mat[k]}, frozen {fz[k]}")
+            dem = tomllib.loads(d.getncattr("case"))["dem"]
+        if dem.get("rolling_resistance") != "epsd" or abs(dem.get("rolling_friction", -1.0) -
+                                                          fz["rolling_friction"]) > 1e-12:
+            fail(f"{root}: dem.rolling_resistance = {dem.get('rolling_resistance')}, rolling_friction = "
+                 f"{dem.get('rolling_friction')}, frozen epsd with {fz['rolling_friction']}")
         checked += 1
-    if checked < 8:
+    if checked < 9:  # the main case, 2 dams, 2 x 3 sensitivities
         fail(f"only {checked} runs after the calibration")
     return checked
 
@@ -94,7 +113,7 @@ def main(src, exe):
         after = os.stat(target).st_mtime_ns if os.path.exists(target) else None
         if after != before:
             fail("the smoke run wrote docs/validation.md of the source tree")
-        print(f"OK: {n} figures, {runs} runs with the frozen phi and delta")
+        print(f"OK: {n} figures, {runs} runs with the frozen mu_r")
     finally:
         shutil.rmtree(out, ignore_errors=True)
 

@@ -1,5 +1,6 @@
 """The validation campaign of scripts/validate-paper (issue #8): what is run, with which case
-keys, in which directory, and the calibration that freezes phi and delta.
+keys, in which directory, and the calibration that freezes the rolling friction mu_r
+(`dem.rolling_friction`, the EPSD static rolling resistance; docs/retained-mass.md).
 
 Every step is a `chuteflow sweep` or `chuteflow paired` run; both reuse finished outputs by the
 resolved case stored in them, so running the campaign again redoes only what is missing.
@@ -23,9 +24,9 @@ ACCEPT = 3.0  # points: the issue's acceptance for our DEM
 # *is* the main case. The 45 deg dams (Fig. 9 shows deposits without a time): 4.0 s — the front
 # stops by about 1.2 s (40 deg P1; docs/validation.md shows it) and the overflow over the top is
 # over when it does; only the slow creep of the dead zone goes on. Sensitivities: 3.0 s, the
-# time of the paper's sensitivity snapshots (Fig. 7). With these ends the campaign takes 1.44 h
-# on the two cores here (14 DEM runs); docs/validation.md checks for every run whether the DEM
-# is at rest at its end and says so where it is not.
+# time of the paper's sensitivity snapshots (Fig. 7). `scripts/validate-paper --dry-run` prints
+# the DEM work of the plan; docs/validation.md checks for every run whether the DEM is at rest at
+# its end and says so where it is not.
 FULL = {"end_main": 8.2, "end_dams": 4.0, "end_sens": 3.0, "common": []}
 # Smoke (CI): 200 particles, 0.3 s, short settling, a coarse SH grid, two points per sweep.
 SMOKE = {"end_main": 0.3, "end_dams": 0.3, "end_sens": 0.3,
@@ -53,17 +54,15 @@ def plan(out, smoke):
     dams = [f"output.end_time={mode['end_dams']}"] + c
     sens = [f"output.end_time={mode['end_sens']}"] + c
     sw = lambda n: os.path.join(CASES, "sweeps", n)  # noqa: E731
-    topo = ["sh.obstacle=\"topography\""]
+    # One SH obstacle treatment: the dam is a bed step of its height in both schemes, and
+    # sh.obstacle = "topography" names the same treatment (docs/savage-hutter.md), so the
+    # campaign runs each case once, with the default.
     return [
         dict(name="calibration", kind="sweep", src=sw("calibration_40P1.toml"), frozen=False,
              set=main + [stations(P1)]),
         dict(name="case1_40P1_h80", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"), frozen=True,
              set=main + [stations(P1)], seed="calibration"),
-        dict(name="case1_40P1_h80_topography", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"),
-             frozen=True, set=main + [stations(P1)] + topo, seed="case1_40P1_h80"),
         dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=dams + [stations(P2)]),
-        dict(name="dams_45P2_topography", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True,
-             set=dams + [stations(P2)] + topo, seed="dams_45P2"),
         dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
              set=sens + [stations(P1)]),
@@ -130,48 +129,44 @@ def sweep_run_dirs(sweep_dir):
 
 # --- calibration ---------------------------------------------------------------------------
 
+CALIBRATED = "dem.rolling_friction"  # the one calibrated key (cases/sweeps/calibration_40P1.toml)
+
+
 def frozen_overrides(frozen):
-    return [f"material.internal_friction_deg={frozen['internal_friction_deg']}",
-            f"material.basal_friction_deg={frozen['basal_friction_deg']}"]
+    return [f"{CALIBRATED}={frozen['rolling_friction']}"]
 
 
-def choose_friction(points):
-    """points: [(phi, delta, retained %, run)]. The frozen pair, and how it was chosen:
+def choose_rolling_friction(points):
+    """points: [(mu_r, retained %, run)]. The frozen mu_r, and how it was chosen:
     1. the grid point nearest 17.5 % if within the paper's ±1.5 points;
-    2. else delta interpolated linearly between two grid points of one phi whose retained
-       masses bracket 17.5 % (the bracket with the nearest end points), rounded to 0.1 deg;
+    2. else mu_r interpolated linearly between the two neighbouring grid points whose retained
+       masses bracket 17.5 % (the bracket with the nearest end points), rounded to 0.001;
     3. else the nearest grid point, and the document says the grid does not reach the target."""
-    pts = [p for p in points if p[2] is not None and math.isfinite(p[2])]
+    pts = sorted((p for p in points if p[1] is not None and math.isfinite(p[1])), key=lambda p: p[0])
     if not pts:
         return None
-    best = min(pts, key=lambda p: abs(p[2] - TARGET_RETAINED))
-    if abs(best[2] - TARGET_RETAINED) <= PAPER_DEM_ACCURACY:
-        return dict(internal_friction_deg=best[0], basal_friction_deg=best[1], method="grid point",
-                    run=best[3], retained_percent=best[2])
-    brackets = []
-    for phi in sorted({p[0] for p in pts}):
-        row = sorted((p for p in pts if p[0] == phi), key=lambda p: p[1])
-        for a, b in zip(row, row[1:]):
-            if (a[2] - TARGET_RETAINED) * (b[2] - TARGET_RETAINED) < 0:
-                brackets.append((abs(a[2] - TARGET_RETAINED) + abs(b[2] - TARGET_RETAINED), phi, a, b))
+    best = min(pts, key=lambda p: abs(p[1] - TARGET_RETAINED))
+    if abs(best[1] - TARGET_RETAINED) <= PAPER_DEM_ACCURACY:
+        return dict(rolling_friction=best[0], method="grid point", run=best[2], retained_percent=best[1])
+    brackets = [(abs(a[1] - TARGET_RETAINED) + abs(b[1] - TARGET_RETAINED), a, b) for a, b in zip(pts, pts[1:])
+                if (a[1] - TARGET_RETAINED) * (b[1] - TARGET_RETAINED) < 0]
     if brackets:
-        _, phi, a, b = min(brackets)
-        d = a[1] + (TARGET_RETAINED - a[2]) * (b[1] - a[1]) / (b[2] - a[2])
-        return dict(internal_friction_deg=phi, basal_friction_deg=round(d, 1), method="interpolated in delta",
-                    run="", retained_percent=float("nan"),
-                    between=f"{a[3]} ({a[2]:.2f} %) and {b[3]} ({b[2]:.2f} %)")
-    return dict(internal_friction_deg=best[0], basal_friction_deg=best[1], method="nearest grid point (target "
-                "not bracketed)", run=best[3], retained_percent=best[2])
+        _, a, b = min(brackets, key=lambda x: x[0])
+        mu = a[0] + (TARGET_RETAINED - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+        return dict(rolling_friction=round(mu, 3), method="interpolated in mu_r", run="",
+                    retained_percent=float("nan"), between=f"{a[2]} ({a[1]:.2f} %) and {b[2]} ({b[1]:.2f} %)")
+    return dict(rolling_friction=best[0], method="nearest grid point (target not bracketed)", run=best[2],
+                retained_percent=best[1])
 
 
 def write_frozen(path, frozen, points):
     lines = ["# Frozen by scripts/validate-paper from the calibration sweep; every later case of the",
-             "# campaign reads these two values. Delete this file to calibrate again.",
+             f"# campaign reads rolling_friction (as {CALIBRATED}). Delete this file to calibrate again.",
              *(f"{k} = {toml_value(v if not (isinstance(v, float) and math.isnan(v)) else 'nan')}"
                for k, v in frozen.items()),
-             f"target_retained_percent = {TARGET_RETAINED}", "", "[grid]"]
-    for phi, delta, r, run in points:
-        lines.append(f"{toml_value(run)} = [{phi}, {delta}, {r if r is not None and math.isfinite(r) else 'nan'}]")
+             f"target_retained_percent = {TARGET_RETAINED}", "", "[grid]  # run = [mu_r, DEM retained %]"]
+    for mu, r, run in points:
+        lines.append(f"{toml_value(run)} = [{mu}, {r if r is not None and math.isfinite(r) else 'nan'}]")
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -227,10 +222,8 @@ def check_info(exe, case, overrides):
 
 
 def dem_runs(step, frozen, sweep_file):
-    """(case file, overrides) of each DEM the step needs (the topography steps reuse theirs)."""
+    """(case file, overrides) of each DEM the step needs."""
     fz = frozen_overrides(frozen) if (step["frozen"] and frozen) else []
-    if step.get("seed") and "topography" in step["name"]:
-        return []
     if step["kind"] == "paired":
         return [(step["src"], step["set"] + fz)]
     base, runs = sweep_runs(sweep_file)
@@ -242,7 +235,7 @@ def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
     measured for the filled cap; docs/dem.md)."""
     total = 0
     for st in steps:
-        runs = dem_runs(st, frozen or {"internal_friction_deg": 35.0, "basal_friction_deg": 25.0},
+        runs = dem_runs(st, frozen or {"rolling_friction": 0.2},
                         sweep_files.get(st["name"], st["src"]))
         sub = 0
         for case, ov in runs:

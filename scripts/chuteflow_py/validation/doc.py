@@ -65,9 +65,9 @@ def header(c, steps, failed):
           "calibration/frozen.toml, campaign_time.toml.", ""]
     if c.frozen:
         fz = c.frozen
-        L += [f"Frozen after the calibration (section 1), used unchanged by every other case: **phi = "
-              f"{fz['internal_friction_deg']}°, delta = {fz['basal_friction_deg']}°** ({fz['method']}). "
-              + paper_parameters(main), ""]
+        L += [f"Frozen after the calibration (section 1), used unchanged by every other case: **mu_r = "
+              f"{fz['rolling_friction']}** (`dem.rolling_friction` of the EPSD static rolling resistance; "
+              f"{fz['method']}). " + paper_parameters(main), ""]
     sens, dams = c.sweep("stiffness"), c.sweep("dams_45P2")
     L += [f"End times: {N(vm.safe(vm.end_time, main))} s for the 40° P1 case and its calibration (the paper's "
           "last snapshot, Fig. 8e, shows the final deposit at 8.2 s), "
@@ -93,22 +93,22 @@ def paper_parameters(r):
         return case.get(sec, {}).get(key, default)
     return (f"The other parameters, from the main run's stored case: density {g('material', 'density')} kg/m3, "
             f"diameters {1e3 * g('material', 'diameter_min', 0):g}–{1e3 * g('material', 'diameter_max', 0):g} mm, "
+            f"phi/delta {g('material', 'internal_friction_deg')}°/{g('material', 'basal_friction_deg')}°, "
             f"k_n = {g('dem', 'normal_stiffness')}, k_s = {g('dem', 'shear_stiffness')} N/m, "
             f"e = {g('material', 'restitution')}, rolling "
             f"{g('dem', 'rolling')} with lambda = {g('dem', 'retarding_time')} s and n = {g('dem', 'rolling_exponent')}"
-            f" (the paper's: 2900, 4–6 mm, 1200 N/m, 0.75, lambda = 0.01 s, n in [0.5, 1]).")
+            f", rolling resistance {g('dem', 'rolling_resistance')} (the paper's: 2900, 4–6 mm, 1200 N/m, 0.75, "
+            "lambda = 0.01 s, n in [0.5, 1]; it gives no friction angles and no rolling resistance).")
 
 
 def calibration_table(c):
-    p = os.path.join(c.out, "calibration", "frozen.toml")
-    if not os.path.exists(p):
+    grid = calibration_grid(c)
+    if not grid:
         return [], ["No calibration/frozen.toml: the calibration did not finish."]
-    with open(p, "rb") as f:
-        fz = tomllib.load(f)
-    pts = [(v[0], v[1], v[2] if math.isfinite(v[2]) else None, k) for k, v in fz.get("grid", {}).items()]
-    rows = [(k, phi, d, P(r, 2), P(vm.retained_percent(os.path.join(c.out, "calibration", k), "sh"), 2))
-            for phi, d, r, k in pts]
-    return pts, [table(["run", "phi (deg)", "delta (deg)", "DEM retained", "SH retained"], rows)]
+    pts = sorted((v[0], v[1] if math.isfinite(v[1]) else None, k) for k, v in grid.items())
+    rows = [(k, f"{mu:g}", P(r, 2), P(vm.retained_percent(os.path.join(c.out, "calibration", k), "sh"), 2))
+            for mu, r, k in pts]
+    return pts, [table(["run", "mu_r", "DEM retained", "SH retained"], rows)]
 
 
 def time_reaching(t, front, s):
@@ -118,42 +118,44 @@ def time_reaching(t, front, s):
 
 
 def section1(c):
-    L = ["## " + SECTIONS[0], "", "### Calibration of phi and delta", "",
-         "Once, on this case, by the sweep `cases/sweeps/calibration_40P1.toml` (a 2 x 2 grid of phi and delta; "
-         "its comments say why), every other parameter at the paper's value. The rule "
-         "(`choose_friction` in scripts/chuteflow_py/validation/campaign.py, tested by `ctest -L validation`): the grid point "
-         "nearest 17.5 % if within the paper's ±1.5 points; else delta interpolated linearly between the two "
-         "points of one phi that bracket 17.5 %; else the nearest point, flagged. The choice is written to "
-         "calibration/frozen.toml and never revisited: every later case reads it.", ""]
+    L = ["## " + SECTIONS[0], "", "### Calibration of the rolling friction mu_r", "",
+         "Once, on this case, by the sweep `cases/sweeps/calibration_40P1.toml` over mu_r "
+         "(`dem.rolling_friction` of the EPSD static rolling resistance, beside the paper's rolling constraint; "
+         "its comments say why these values), every other parameter at the case's value. Why mu_r: "
+         "docs/retained-mass.md, the investigation of what sets the retained mass — the measure of \"held back\" "
+         "is not the cause, a static rolling resistance is; the friction angles are not (the campaign before this "
+         "calibration, with the rolling constraint alone, held back 5.9–6.8 % over a 2 x 2 grid of phi 35/45° "
+         "and delta 25/35°: they move it by less than a point), so phi/delta stay at the case's 35°/25°. "
+         "The rule (`choose_rolling_friction` in scripts/chuteflow_py/validation/campaign.py, tested by "
+         "`ctest -L validation`): the grid point nearest 17.5 % if within the paper's ±1.5 points; "
+         "else mu_r interpolated linearly between the two neighbouring points that bracket 17.5 %; else the "
+         "nearest point, flagged. The choice is written to calibration/frozen.toml and never revisited: every "
+         "later case reads it.", ""]
     pts, tab = calibration_table(c)
     L += tab + [""]
+    fz = c.frozen or {}
+    if fz.get("between"):
+        L += [f"Interpolated between {fz['between']}; the main case below is run with the interpolated value.", ""]
     if pts:
-        figure(L, vf.calibration, pts, c.frozen, 17.5, caption="DEM retained mass of the calibration grid")
-    w, tp = c.run("case1_40P1_h80"), c.run("case1_40P1_h80_topography")
+        figure(L, vf.calibration, pts, c.frozen, 17.5, caption="DEM retained mass of the calibration sweep")
+    w = c.run("case1_40P1_h80")
     if w is None:
         return L + ["The main case did not run (case1_40P1_h80 missing)."]
     rd, rs = vm.retained_percent(w.dir), vm.retained_percent(w.dir, "sh")
-    rt = vm.retained_percent(tp.dir, "sh") if tp else float("nan")
     ke, tstop, dfront = vm.safe(vm.dem_rest, w, default=(float("nan"),) * 3)
     T = THRESHOLDS["retained"]
     L += ["### Retained mass and front", "",
-          table(["", "paper", "DEM", "SH (wall)", "SH (topography)"],
-                [("held back by the dam at the end", "17.5 % (experiment; paper's DEM ±1.5)", P(rd), P(rs), P(rt)),
+          table(["", "paper", "DEM", "SH"],
+                [("held back by the dam at the end", "17.5 % (experiment; paper's DEM ±1.5)", P(rd), P(rs)),
                  ("front reaches the dam face (s)", "—",
                   N(vm.safe(lambda: time_reaching(w.time("dem"), w.var("dem", "front_s"), w.get("dam", "position")))),
-                  N(vm.safe(lambda: time_reaching(w.time("sh"), w.var("sh", "front_s"), w.get("dam", "position")))),
-                  N(vm.safe(lambda: time_reaching(tp.time("sh"), tp.var("sh", "front_s"), tp.get("dam", "position"))))
-                  if tp else "n/a"),
+                  N(vm.safe(lambda: time_reaching(w.time("sh"), w.var("sh", "front_s"), w.get("dam", "position"))))),
                  ("final front s (m)", "—", N(vm.safe(lambda: float(w.var("dem", "front_s")[-1]))),
-                  N(vm.safe(lambda: float(w.var("sh", "front_s")[-1]))),
-                  N(vm.safe(lambda: float(tp.var("sh", "front_s")[-1]))) if tp else "n/a")]), "",
+                  N(vm.safe(lambda: float(w.var("sh", "front_s")[-1]))))]), "",
           f"The DEM holds back {P(rd)} against the experiment's 17.5 %: it **{word(abs(rd - 17.5) <= T)}** "
-          f"(threshold ±{T} points){retained_cause(c, rd, ke, w)}. The SH model holds back {P(rs)} (wall) and "
-          f"{P(rt)} (topography): "
-          f"it **{word(abs(rs - 17.5) <= T)}**" + ("" if abs(rs - 17.5) <= T else
-                                                    "; likely cause: with delta below the incline angle a "
-                                                    "Coulomb continuum cannot rest on the slope, and its dead zone "
-                                                    "is only as long as the shock in front of the dam") + ".",
+          f"(threshold ±{T} points){retained_cause(c, rd, ke, w)}. The SH model holds back {P(rs)}: "
+          f"it **{word(abs(rs - 17.5) <= T)}**{sh_retained_cause(w, rs)}. How the retained mass depends on "
+          "the DEM's rolling model, the measure's region and rest speed: docs/retained-mass.md.",
           "", "The retained region starts at the cap's lower edge (docs/case-files.md). The DEM mass at rest "
           "in front of the dam counted from the cap's upper edge instead: "
           + P(vm.safe(vm.dem_rest_mass_from, w, w.get("release", "cap_position", 0.3095) -
@@ -163,7 +165,7 @@ def section1(c):
           f"({'at rest' if ke < THRESHOLDS['rest'] else 'NOT at rest'}, threshold {THRESHOLDS['rest']}); the last "
           f"time it exceeded 1 % of its peak: {N(tstop)} s; the front moved {N(dfront)} m over the last 10 % of "
           "the run.", ""]
-    figure(L, vf.retained_front, w, tp, caption="held back by the dam and front position, DEM and SH")
+    figure(L, vf.retained_front, w, caption="held back by the dam and front position, DEM and SH")
     L += ["### Snapshots (Fig. 8)", ""]
     figure(L, vf.snapshots, w, [0.28, 0.56, 0.84, 1.8, 8.2], "1_snapshots",
            caption="DEM particles and SH depth at the paper's Fig. 8 times (those reached)")
@@ -171,49 +173,73 @@ def section1(c):
     return L
 
 
+def dem_rolling(r):
+    """(rolling_resistance, rolling_friction) of a run's stored DEM case."""
+    case = vm.safe(lambda: tomllib.loads(r.ds("dem").getncattr("case")).get("dem", {}), default={})
+    return case.get("rolling_resistance", "none"), case.get("rolling_friction", math.nan)
+
+
 def retained_cause(c, rd, ke, w=None):
     """A likely cause when the DEM misses 17.5 %, from the calibration's record, the run's own
-    retained-mass history and the rest check."""
+    retained-mass history and rolling model, and the rest check."""
     if not math.isfinite(rd) or abs(rd - 17.5) <= THRESHOLDS["retained"]:
         return ""
     if math.isfinite(ke) and ke >= THRESHOLDS["rest"]:
         return "; likely cause: the run ends before the deposit is at rest (below)"
     why = []
     method = (c.frozen or {}).get("method", "")
-    grid = vm.safe(lambda: [v[2] for v in calibration_grid(c).values() if math.isfinite(v[2])], default=[])
+    grid = [v[1] for v in calibration_grid(c).values() if math.isfinite(v[1])]
     if "not bracketed" in method and grid:
-        why.append(f"no point of the calibration grid comes near 17.5 % and none brackets it: over the whole "
-                   f"grid the friction angles move the retained mass only between {P(min(grid))} and "
-                   f"{P(max(grid))}, so phi and delta are not what limits it")
+        why.append(f"no point of the calibration sweep comes near 17.5 % and none brackets it: over the sweep "
+                   f"mu_r moves the retained mass only between {P(min(grid))} and {P(max(grid))}, so the sweep "
+                   "must be widened")
     elif "interpolated" in method:
-        why.append("the retained mass is not linear in delta between the two grid points")
+        why.append("the retained mass is not linear in mu_r between the two bracketing points")
     peak = vm.safe(vm.retained_peak, w, default=(math.nan, math.nan)) if w is not None else (math.nan, math.nan)
     if math.isfinite(peak[0]) and peak[0] > rd + 1.0:
-        why.append(f"the dead zone held {P(peak[0])} at its fullest (t = {N(peak[1])} s) and drains to {P(rd)} "
-                   "by the end: spheres on its flanks keep rolling off round the dam's edges, because the "
-                   "rolling constraint (P8) damps the spin by k_lambda^(dt/lambda) each step but gives no "
-                   "static rolling resistance, where angular sand interlocks and stays")
+        kind, mu = dem_rolling(w)
+        drains = (f"the dead zone held {P(peak[0])} at its fullest (t = {N(peak[1])} s) and drains to {P(rd)} "
+                  "by the end: spheres on its flanks roll off round the dam's edges")
+        why.append(drains + (", because the rolling constraint (P8) damps the spin by k_lambda^(dt/lambda) each "
+                             "step but this run has no static rolling resistance (dem.rolling_resistance = "
+                             "\"none\"), where angular sand interlocks and stays" if kind == "none" else
+                             f", where the {kind} rolling resistance (mu_r = {mu}) lets them roll once their "
+                             "torque exceeds mu_r R* F_n"))
     lam = {float(v.get("dem.retarding_time", "nan")): r for _, v, r in c.sweep("retarding_time")}
     if 0.001 in lam and 0.05 in lam:
         a, b = vm.retained_percent(lam[0.001].dir), vm.retained_percent(lam[0.05].dir)
         if math.isfinite(a) and math.isfinite(b):
-            lead = ("the spin drag is what matters" if a > b + 1.0 else
-                    "a stronger spin drag does not change it much either")
-            near = abs(a - 17.5) <= THRESHOLDS["retained"]
+            lead = ("the spin drag matters too" if a > b + 1.0 else
+                    "a stronger spin drag does not change it much")
             why.append(f"{lead}: at the end of the lambda sweep (section 3) the dead zone holds {P(a)} with "
-                       f"lambda = 0.001 s (50 times the drag) against {P(b)} with 0.05 s"
-                       + (" — within the 3 points of the experiment, so the dispersion parameter lambda, not "
-                          "the friction, is what a calibration of this DEM would have to move; the issue keeps "
-                          "lambda at the paper's 0.01 s, and so does this campaign" if near else ""))
+                       f"lambda = 0.001 s (50 times the drag) against {P(b)} with 0.05 s (lambda stays at the "
+                       "paper's 0.01 s; mu_r is the calibrated parameter)")
     return ("; likely cause: " + "; ".join(why)) if why else ""
 
 
+def sh_retained_cause(w, rs):
+    """A likely cause when the SH misses 17.5 %, from its own retained-mass history."""
+    if not math.isfinite(rs) or abs(rs - 17.5) <= THRESHOLDS["retained"]:
+        return ""
+    peak, tp = vm.safe(vm.retained_peak, w, "sh", default=(math.nan, math.nan))
+    if not math.isfinite(peak):
+        return ""
+    if peak > rs + 1.0:
+        return (f"; likely cause: its dead zone held {P(peak)} at its fullest (t = {N(tp)} s) and drains to "
+                f"{P(rs)} round the dam's sides (docs/savage-hutter.md)")
+    return (f"; likely cause: its dead zone never fills, it holds at most {P(peak)} (t = {N(tp)} s): the pile "
+            "the static balance admits in front of the dam is not formed or not kept at rest (docs/savage-hutter.md)")
+
+
 def calibration_grid(c):
+    """{run: [mu_r, DEM retained %]} of calibration/frozen.toml (empty without it, or for an
+    older file with another layout)."""
     p = os.path.join(c.out, "calibration", "frozen.toml")
     if not os.path.exists(p):
         return {}
     with open(p, "rb") as f:
-        return tomllib.load(f).get("grid", {})
+        grid = tomllib.load(f).get("grid", {})
+    return {k: v for k, v in grid.items() if isinstance(v, list) and len(v) == 2}
 
 
 def surface_velocity_text(w):
@@ -257,7 +283,7 @@ def froude_text(r, t, name, fig_name, expect_subcritical=True):
 def overflow_cause(label, w, o99):
     """A likely cause when a dam's overflow verdict disagrees, from the run's own timing."""
     if label == "20 mm":
-        return (" Likely cause: the friction frozen at 40° builds a dead zone that the 45° flow cannot "
+        return (" Likely cause: the rolling resistance frozen at 40° builds a dead zone that the 45° flow cannot "
                 "override, or the run ended before the overflow (see its end time).")
     arrive = vm.safe(lambda: time_reaching(w.time("dem"), w.var("dem", "front_s"), w.get("dam", "position")))
     if math.isfinite(arrive) and math.isfinite(o99):
@@ -268,20 +294,21 @@ def overflow_cause(label, w, o99):
     return " Likely cause: spheres roll over the dam's edge where angular sand jams."
 
 
-def sh_wall_heights(runs):
-    """Whether the SH wall obstacle's final depth differs between the dam heights at all."""
-    import numpy as np
-    hs = [vm.safe(lambda r=r: np.nan_to_num(np.asarray(r.var("sh", "h", -1), dtype=float)), default=None)
-          for _, r in runs]
-    hs = [h for h in hs if h is not None]
-    if len(hs) < 2 or any(h.shape != hs[0].shape for h in hs):
+def sh_heights(over):
+    """Whether the SH's overflow follows the dam height as the DEM's does; over: [(label, od, os)]."""
+    pts = [(lab, a, b) for lab, a, b in over if math.isfinite(a) and math.isfinite(b)]
+    if len(pts) < 2:
         return []
-    d = max(float(np.max(np.abs(h - hs[0]))) for h in hs[1:])
-    if d < 1e-6:
-        return ["- SH (wall): the final depth is the same for every dam height (largest difference "
-                f"{d:.2g} m): the wall treatment makes the dam's cells solid whatever its height, so it cannot "
-                "tell a 20 mm dam from an 80 mm one; the topography treatment can (section 5)."]
-    return [f"- SH (wall): the final depths of the dam heights differ by up to {1e3 * d:.3g} mm."]
+    sd = max(a for _, a, _ in pts) - min(a for _, a, _ in pts)
+    ss = max(b for _, _, b in pts) - min(b for _, _, b in pts)
+    falls = all(y[2] <= x[2] + 0.05 for x, y in zip(pts, pts[1:]))  # labels in increasing height
+    seq = " → ".join(P(b) for _, _, b in pts)
+    return [f"- SH: the overflow {'falls with' if falls else 'does not fall steadily with'} the dam's height, "
+            f"{seq} ({N(ss)} points from {pts[0][0]} to {pts[-1][0]}, the DEM {N(sd)}): "
+            + ("the step sees the dam's height." if falls and ss >= 0.5 * sd else
+               "the step hardly sees the dam's height.")
+            + (" It sends more over the lowest dam than the DEM and less over the highest."
+               if pts[0][2] > pts[0][1] and pts[-1][2] < pts[-1][1] else "")]
 
 
 def section2(c):
@@ -289,37 +316,37 @@ def section2(c):
     rows, runs, over = [], [], []
     for name, values, w in c.sweep("dams_45P2"):
         label = f"{1e3 * float(values.get('dam.height', 'nan')):.0f} mm"
-        tp = c.run("dams_45P2_topography", name)
         od, t_over, over_series = vm.safe(lambda: vm.overflow_dem(w), default=(float("nan"), None, None))
         o99 = vm.safe(lambda: vm.settled_by(t_over, over_series)) if over_series is not None else float("nan")
-        ow = vm.safe(lambda: vm.overflow_sh(w)[0])
-        ot = vm.safe(lambda: vm.overflow_sh(tp)[0]) if tp else float("nan")
+        osh, t_sh, sh_series = vm.safe(lambda: vm.overflow_sh(w), default=(float("nan"), None, None))
+        s99 = vm.safe(lambda: vm.settled_by(t_sh, sh_series)) if sh_series is not None else float("nan")
         ke, tstop, _ = vm.safe(vm.dem_rest, w, default=(float("nan"),) * 3)
-        rows.append((label, P(od), N(o99), P(ow), P(ot), P(vm.retained_percent(w.dir)),
+        rows.append((label, P(od), N(o99), P(osh), N(s99), P(vm.retained_percent(w.dir)),
                      P(vm.retained_percent(w.dir, "sh")), N(vm.safe(vm.runout_p99, w)),
                      N(vm.safe(vm.attr, w, "runout_sh")), N(tstop), N(ke)))
         runs.append((label, w))
-        over.append((label, w, tp, od, o99))
+        over.append((label, w, od, o99, osh))
     if not runs:
         return L + ["No run of dams_45P2 finished."]
-    L += [table(["dam", "over the top: DEM", "DEM 99 % of it by (s)", "SH wall", "SH topography", "retained DEM",
-                 "retained SH", "run-out DEM p99 (m)", "run-out SH (m)", "DEM last t with KE > 1 % peak (s)",
-                 "DEM KE end/peak"], rows), "",
-          "Over the top: the mass whose path crosses the dam's mid-plane within its width (DEM: particle "
-          "paths between records; SH: h u over the dam's cell column, integrated in time), % of the released "
-          "mass; the next column is when the DEM's had reached 99 % of its final value. Run-out: DEM the 99th "
+    L += [table(["dam", "over the top: DEM", "DEM 99 % of it by (s)", "over the top: SH", "SH 99 % of it by (s)",
+                 "retained DEM", "retained SH", "run-out DEM p99 (m)", "run-out SH (m)",
+                 "DEM last t with KE > 1 % peak (s)", "DEM KE end/peak"], rows), "",
+          "Over the top: DEM the mass whose path crosses the dam's mid-plane within its width (particle paths "
+          "between records), SH the mass through the downstream faces of the dam's footprint (`mass_over_dam` "
+          "of sh.nc; the dam is a bed step of its true height, docs/savage-hutter.md), % of the released mass; "
+          "the next columns are when each had reached 99 % of its final value. Run-out: DEM the 99th "
           "percentile of the particles' s, SH the largest s of a wetted cell.", ""]
     th = THRESHOLDS["overflow"]
-    for label, w, _, od, o99 in over:
+    for label, w, od, o99, _ in over:
         expect = "stops the overflow" if label == "80 mm" else "does not stop it" if label == "20 mm" else None
         if expect is None or not math.isfinite(od):
             continue
         ok = (od < th) if label == "80 mm" else (od >= th)
         L.append(f"- {label}: the paper's DEM and experiment: the dam {expect}. This DEM: {P(od)} over the top "
                  f"(threshold {th} %): **{word(ok)}**." + ("" if ok else overflow_cause(label, w, o99)))
-    L += sh_wall_heights(runs) + [""]
-    figure(L, vf.deposits, runs, caption="deposits at the end (Fig. 9), DEM and SH (wall)")
-    figure(L, vf.overflow, [(lab, w, tp) for lab, w, tp, _, _ in over], caption="mass over the dam top")
+    L += sh_heights([(lab, od, osh) for lab, _, od, _, osh in over]) + [""]
+    figure(L, vf.deposits, runs, caption="deposits at the end (Fig. 9), DEM and SH")
+    figure(L, vf.overflow, runs, caption="mass over the dam top, DEM and SH")
     low = [w for lab, w, _, _, _ in over if lab == "20 mm"]
     if low:
         L += froude_text(low[0], 0.66, "2_froude_20mm", "Fig. 11b, 20 mm dam", expect_subcritical=False)

@@ -8,7 +8,7 @@ SECTIONS = ["1. 40° P1, 80 mm dam: calibration, retained mass, front, Figs. 8, 
             "2. 45° P2, dams of 20, 40 and 80 mm (Fig. 9)",
             "3. Sensitivities: stiffness, n, lambda",
             "4. Where the depth-integrated model breaks down",
-            "5. The two Savage–Hutter obstacle treatments",
+            "5. The Savage–Hutter dam: a bed step of its true height",
             "6. Cost"]
 THRESHOLDS = {
     "retained": 3.0,       # points: the issue's acceptance for the DEM's retained mass
@@ -19,7 +19,7 @@ THRESHOLDS = {
     "retained_change": 3.0,  # points of spread of the retained mass: "little change"
     "near_far": 0.1,       # breakdown fraction near the dam minus far from it: "breaks down near the dam"
     "alpha": 0.1,          # |alpha - 1| above this: not uniform over depth (= compare.alpha_threshold)
-    "obstacle_l1": 0.01,   # L1(h) difference below this: the two SH obstacle treatments are equally close
+    "sh_overflow": 5.0,    # points: the SH's mass over a dam within this of the DEM's: "within" (section 5)
 }
 THRESHOLD_TEXT = {
     "retained": "DEM retained mass within this many points of the experiment's 17.5 % (the issue's acceptance)",
@@ -30,7 +30,8 @@ THRESHOLD_TEXT = {
     "retained_change": "stiffness changes little: retained mass spread below this many points",
     "near_far": "breaks down near the dam: its breakdown fraction exceeds the one far from it by more than this",
     "alpha": "velocity uniform over depth: |alpha - 1| at most this (compare.alpha_threshold)",
-    "obstacle_l1": "the SH wall and topography treatments are equally close to the DEM: L1(h) differs by less",
+    "sh_overflow": "the SH dam lets over what the DEM's does: over-the-top masses within this many points of the "
+                   "released mass (a comparison of the two models, not a verdict on the paper)",
 }
 PAPER_HOURS, PAPER_PARTICLES, PAPER_STEP = 10.0, 40000, 3e-5
 

@@ -72,7 +72,7 @@ def verdict_pair(rows, low, high, what):
             f"one. Here grains with at most one contact: {N(b['isolated'])} (0.05 s) against {N(a['isolated'])} "
             f"(0.001 s): **{word(disp)}**; run-out {N(b['runout'])} m against {N(a['runout'])} m: "
             f"**{word(longer)}**." + ("" if disp and longer else " Likely cause: the run-out is set by the basal "
-                                      "friction of the frozen delta as much as by rolling."))
+                                      "friction delta as much as by rolling."))
 
 
 def section3(c):
@@ -101,10 +101,10 @@ def main_cases(c):
     out = []
     w = c.run("case1_40P1_h80")
     if w is not None:
-        out.append(("40° P1 80 mm", "1", w, c.run("case1_40P1_h80_topography")))
-    for name, v, r in c.sweep("dams_45P2"):
+        out.append(("40° P1 80 mm", "1", w))
+    for _, v, r in c.sweep("dams_45P2"):
         h = f"{1e3 * float(v.get('dam.height', 'nan')):.0f}"
-        out.append((f"45° P2 {h} mm", "45_" + h, r, c.run("dams_45P2_topography", name)))
+        out.append((f"45° P2 {h} mm", "45_" + h, r))
     return out
 
 
@@ -119,7 +119,7 @@ def section4(c):
          "are of the wetted cells, near the dam = within compare.near_dam_distance (0.1 m) of its footprint, "
          "averaged over the records where defined.", ""]
     rows, verdicts, figs = [], [], []
-    for label, tag, r, _ in main_cases(c):
+    for label, tag, r in main_cases(c):
         near, far = vm.safe(vm.breakdown_near_far, r, default=(math.nan, math.nan))
         a_far, a_dam = (vm.safe(lambda o=o: vm.profile_alpha(r, vm.station_index(r, o), 0.66)) for o in (-0.2, -0.01))
         at_dam = vm.safe(lambda: vm.profile_speeds(r, vm.station_index(r, -0.01), 0.66), default=(0, math.nan, math.nan))
@@ -167,56 +167,46 @@ def profile_verdict(a_far, a_dam, at_dam, min_speed):
 
 
 def section5(c):
-    L = ["## " + SECTIONS[4], "", "The same DEM against the SH model with the dam as solid wall cells "
-         "(`sh.obstacle = \"wall\"`) and as a bump in the bed (`\"topography\"`). L1(h) = sum |h_DEM - h_SH| / "
-         "sum max(h_DEM, h_SH) over the wetted cells, averaged over the records; near = within 0.1 m of the "
-         "dam footprint.", ""]
+    L = ["## " + SECTIONS[4], "", "The SH model has one treatment of the dam, in both schemes (`sh.obstacle = "
+         "\"wall\"`, `\"topography\"` naming the same): the footprint is a bed step of the dam's height, "
+         "thickness and width, discretised by hydrostatic reconstruction (docs/savage-hutter.md, with its tests: "
+         "lake at rest against the dam, reflection, overtopping). Here the same DEM against it, case by case. "
+         "L1(h) = sum |h_DEM - h_SH| / sum max(h_DEM, h_SH) over the wetted cells, averaged over the records; "
+         "near = within 0.1 m of the dam footprint.", ""]
     rows, lines, figs, dams = [], [], [], []
-    for label, tag, w, tp in main_cases(c):
-        if tp is None:
-            continue
-        nw, nt = vm.safe(vm.near_dam_l1, w), vm.safe(vm.near_dam_l1, tp)
-        fw, ft = vm.safe(vm.near_dam_l1, w, False), vm.safe(vm.near_dam_l1, tp, False)
-        od = vm.safe(lambda: vm.overflow_dem(w)[0])
-        ow, ot = vm.safe(lambda: vm.overflow_sh(w)[0]), vm.safe(lambda: vm.overflow_sh(tp)[0])
-        rows.append((label, N(nw), N(nt), N(fw), N(ft), P(vm.retained_percent(w.dir)),
-                     P(vm.retained_percent(w.dir, "sh")), P(vm.retained_percent(tp.dir, "sh")), P(od), P(ow), P(ot)))
+    th = THRESHOLDS["sh_overflow"]
+    for label, tag, r in main_cases(c):
+        near, far = vm.safe(vm.near_dam_l1, r), vm.safe(vm.near_dam_l1, r, False)
+        od, osh = vm.safe(lambda: vm.overflow_dem(r)[0]), vm.safe(lambda: vm.overflow_sh(r)[0])
+        rd, rs = vm.retained_percent(r.dir), vm.retained_percent(r.dir, "sh")
+        rows.append((label, N(near), N(far), P(rd), P(rs), P(od), P(osh)))
         if label.startswith("45°"):
-            dams.append((od, ot))
-        closer = "topography" if nt < nw else "wall"
-        tie = abs(nw - nt) < THRESHOLDS["obstacle_l1"]
-        how = "more than" if ot > od + 0.05 else "less than" if ot < od - 0.05 else "about as much as"
-        lines.append(f"- {label}: near the dam " + (
-            f"the two treatments are equally close to the DEM (L1 {N(nw)} and {N(nt)}, difference below "
-            f"{THRESHOLDS['obstacle_l1']})" if tie else
-            f"the **{closer}** treatment is closer to the DEM (L1 {N(min(nw, nt))} against {N(max(nw, nt))}, "
-            f"by {N(abs(nw - nt))})") + f". The wall lets nothing over the dam ({P(ow)}) where the DEM sends "
-                     f"{P(od)} over; the topography sends {P(ot)} ({how} the DEM): "
-                     + ("the wall fails at overflow, " if od >= THRESHOLDS["overflow"] else "")
-                     + ("the bump fails where the dam is taller than the flow (b = O(eps) is violated)"
-                        if ot > od + THRESHOLDS["overflow"] else "the bump holds the flow back like the dam"
-                        if abs(ot - od) <= THRESHOLDS["overflow"] else "the bump holds back too much") + ".")
-        figure(figs, vf.obstacles, w, tp, 0.84, f"5_obstacles_{tag}", caption=f"{label}: h along y = 0")
+            dams.append((od, osh))
+        if not (math.isfinite(od) and math.isfinite(osh)):
+            continue
+        how = "more than" if osh > od + 0.05 else "less than" if osh < od - 0.05 else "about as much as"
+        lines.append(f"- {label}: the SH step sends {P(osh)} over the top, {how} the DEM's {P(od)}: "
+                     f"**{'within' if abs(osh - od) <= th else 'outside'}** {th} points; near the dam its depth "
+                     f"is {'further from' if near > far else 'as close to or closer to'} the DEM's than far from "
+                     f"it (L1 {N(near)} against {N(far)}).")
+        figure(figs, vf.obstacles, r, 0.84, f"5_obstacles_{tag}", caption=f"{label}: h along y = 0, DEM and SH")
     if not rows:
-        return L + ["No pair of wall and topography runs finished."]
-    L += [table(["case", "L1 near, wall", "L1 near, topography", "L1 far, wall", "far, topography", "retained DEM",
-                 "SH wall", "SH topography", "over the top DEM", "SH wall", "SH topography"], rows), ""] + lines + [""]
-    return L + topography_heights(dams) + figs
+        return L + ["No paired run finished."]
+    L += [table(["case", "L1 near the dam", "L1 far", "retained DEM", "retained SH", "over the top DEM",
+                 "over the top SH"], rows), ""] + lines + [""]
+    return L + step_heights(dams) + figs
 
 
-def topography_heights(dams):
-    """Whether the bump's overflow follows the dam height as the DEM's does (45° P2 dams)."""
-    od = [a for a, b in dams if math.isfinite(a) and math.isfinite(b)]
-    ot = [b for a, b in dams if math.isfinite(a) and math.isfinite(b)]
-    if len(od) < 2:
+def step_heights(dams):
+    """Whether the SH step's overflow follows the dam height as the DEM's does (45° P2 dams)."""
+    pts = [(a, b) for a, b in dams if math.isfinite(a) and math.isfinite(b)]
+    if len(pts) < 2:
         return []
-    sd, st = max(od) - min(od), max(ot) - min(ot)
-    return [f"Over the 45° dams of 20–80 mm the DEM's overflow changes by {N(sd)} points, the bump's by {N(st)}: "
-            + ("the topography treatment hardly sees the dam's height; likely cause: a bump two cells thick "
-               "enters only through the source term g cos(zeta) d_s b on those two cells, a kick too brief to "
-               "stop a fast stream whatever its size; the wall treatment does not see the height at all "
-               "(section 2)."
-               if st < 0.25 * sd else "both follow the dam's height."), ""]
+    sd = max(a for a, _ in pts) - min(a for a, _ in pts)
+    ss = max(b for _, b in pts) - min(b for _, b in pts)
+    return [f"Over the 45° dams of 20–80 mm the DEM's overflow changes by {N(sd)} points, the SH step's by "
+            f"{N(ss)}: " + ("the step hardly sees the dam's height." if ss < 0.25 * sd else
+                            "both follow the dam's height."), ""]
 
 
 def cost_rows(c):

@@ -24,35 +24,30 @@ def save(fig, name):
 
 
 def calibration(points, frozen, target):
+    """points: [(mu_r, DEM retained %, run)] of the calibration sweep."""
     fig, ax = plt.subplots(figsize=(6, 3.6))
-    for phi in sorted({p[0] for p in points}):
-        row = sorted((p for p in points if p[0] == phi and p[2] is not None), key=lambda p: p[1])
-        if row:
-            ax.plot([p[1] for p in row], [p[2] for p in row], "o-", label=f"phi = {phi:g} deg")
+    row = sorted((p for p in points if p[1] is not None), key=lambda p: p[0])
+    ax.plot([p[0] for p in row], [p[1] for p in row], "ko-", label="DEM, calibration sweep")
     ax.axhspan(target - 1.5, target + 1.5, color="r", alpha=0.15, label="experiment 17.5 % ± 1.5")
     ax.axhline(target, color="r", lw=0.8)
     if frozen:
-        ax.axvline(frozen["basal_friction_deg"], color="k", ls=":", label="frozen delta")
-    ax.set_xlabel("basal friction angle delta (deg)")
+        ax.axvline(frozen["rolling_friction"], color="k", ls=":", label="frozen mu_r")
+    ax.set_xlabel("rolling friction mu_r (dem.rolling_friction)")
     ax.set_ylabel("DEM retained at the end (% of released)")
     ax.legend(fontsize=8)
     return save(fig, "1_calibration")
 
 
-def retained_front(wall, topo):
+def retained_front(r):
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.6), layout="constrained")
-    t, m = vm.retained_series(wall, "dem")
-    axes[0].plot(t, m, "k-", label="DEM")
-    for r, lab, st in ((wall, "SH wall", "--"), (topo, "SH topography", ":")):
-        if r is not None and r.has("sh", "mass_retained"):
-            axes[0].plot(*vm.retained_series(r, "sh"), st, label=lab)
+    for model, st in (("dem", "k-"), ("sh", "--")):
+        if r.has(model, "mass_retained"):
+            axes[0].plot(*vm.retained_series(r, model), st, label=model.upper())
+        if r.has(model, "front_s"):
+            axes[1].plot(r.time(model), r.var(model, "front_s"), st, label=model.upper())
     axes[0].axhline(17.5, color="r", lw=0.8, label="experiment 17.5 %")
     axes[0].set_ylabel("held back by the dam (% of released)")
-    axes[1].plot(wall.time("dem"), wall.var("dem", "front_s"), "k-", label="DEM")
-    for r, lab, st in ((wall, "SH wall", "--"), (topo, "SH topography", ":")):
-        if r is not None and r.has("sh", "front_s"):
-            axes[1].plot(r.time("sh"), r.var("sh", "front_s"), st, label=lab)
-    axes[1].axhline(wall.get("dam", "position", 0.65), color="0.5", lw=0.8, label="dam face")
+    axes[1].axhline(r.get("dam", "position", 0.65), color="0.5", lw=0.8, label="dam face")
     axes[1].set_ylabel("front position s (m)")
     for ax in axes:
         ax.set_xlabel("t (s)")
@@ -136,20 +131,17 @@ def deposits(runs):
 
 
 def overflow(runs):
-    """runs: [(label, wall Run, topography Run or None)]."""
+    """runs: [(label, Run)]: the mass over the dam top against time, DEM and SH."""
     fig, ax = plt.subplots(figsize=(8, 3.6))
-    for k, (label, wall, topo) in enumerate(runs):
+    for k, (label, r) in enumerate(runs):
         col = f"C{k}"
-        _, t, m = vm.overflow_dem(wall)
+        _, t, m = vm.overflow_dem(r)
         ax.plot(t, m, "-", color=col, label=f"{label} DEM")
-        _, t, m = vm.overflow_sh(wall)
-        ax.plot(t, m, "--", color=col, label=f"{label} SH wall")
-        if topo is not None:
-            _, t, m = vm.overflow_sh(topo)
-            ax.plot(t, m, ":", color=col, label=f"{label} SH topography")
+        _, t, m = vm.overflow_sh(r)
+        ax.plot(t, m, "--", color=col, label=f"{label} SH")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("over the dam top (% of released)")
-    ax.legend(fontsize=7, ncol=3)
+    ax.legend(fontsize=7, ncol=2)
     return save(fig, "2_overflow")
 
 
@@ -207,21 +199,19 @@ def centreline(r, t, name):
     return save(fig, name)
 
 
-def obstacles(wall, topo, t, name):
-    """h along y = 0 near the dam: the DEM, SH with the dam as a wall, SH with it as topography."""
+def obstacles(r, t, name):
+    """h along y = 0 near the dam: the DEM and SH with the dam as a bed step."""
     fig, ax = plt.subplots(figsize=(8, 3.2))
-    s, hd = vm.centreline(wall, "h_dem", t)
+    s, hd = vm.centreline(r, "h_dem", t)
     ax.plot(s, 1e3 * hd, "k-", label="DEM")
-    ax.plot(s, 1e3 * vm.centreline(wall, "h_sh", t)[1], "--", label="SH wall")
-    if topo is not None:
-        ax.plot(s, 1e3 * vm.centreline(topo, "h_sh", t)[1], ":", label="SH topography")
-    p = wall.get("dam", "position", np.nan)
-    ax.axvspan(p, p + wall.get("dam", "thickness", 0.01), color="0.6")
+    ax.plot(s, 1e3 * vm.centreline(r, "h_sh", t)[1], "--", label="SH")
+    p = r.get("dam", "position", np.nan)
+    ax.axvspan(p, p + r.get("dam", "thickness", 0.01), color="0.6")
     ax.set_xlim(p - 0.35, p + 0.3)
     ax.set_xlabel("s (m), y = 0")
     ax.set_ylabel("h (mm)")
     ax.legend(fontsize=8)
-    ax.set_title(f"{wall.case.get('name', '')}, t = {wall.time('compare')[nearest(wall.time('compare'), t)]:.2f} s",
+    ax.set_title(f"{r.case.get('name', '')}, t = {r.time('compare')[nearest(r.time('compare'), t)]:.2f} s",
                  fontsize=9)
     return save(fig, name)
 

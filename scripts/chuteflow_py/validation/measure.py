@@ -134,20 +134,10 @@ def settled_by(t, series, share=0.99):
 
 
 def overflow_sh(r):
-    """The SH flux over the dam: h u integrated over |y| <= width / 2 in the cell column at the
-    dam's mid-plane and over time (trapezoid on the records), times density x bulk solid
-    fraction, % of the released mass. 0 with the wall obstacle (those cells are solid)."""
-    p, th, w, _ = dam(r)
-    s, y, t = r.var("sh", "s"), r.var("sh", "y"), r.time("sh")
-    j = nearest(s, p + 0.5 * th)
-    rows = np.abs(y) <= 0.5 * w
-    dy = float(y[1] - y[0]) if len(y) > 1 else r.get("chute", "width", 1.1)
-    h = r.var("sh", "h", (slice(None), slice(None), j))
-    u = r.var("sh", "u", (slice(None), slice(None), j))
-    flux = np.nansum(np.where(rows[None, :], np.nan_to_num(h * np.maximum(u, 0.0)), 0.0), axis=1) * dy
-    rho = r.get("material", "density", 2900.0) * r.get("material", "bulk_solid_fraction", 0.6)
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * (flux[1:] + flux[:-1]) * np.diff(t))]) * rho
-    pct = 100.0 * cum / float(r.var("sh", "mass")[0])
+    """The SH model's own count of the mass over the dam (sh.nc mass_over_dam: what crossed the
+    crest within the dam's width, docs/physics.md §6), % of the released mass: (final, t, series)."""
+    t = r.time("sh")
+    pct = 100.0 * np.asarray(r.var("sh", "mass_over_dam"), dtype=float) / float(r.var("sh", "mass")[0])
     return float(pct[-1]), t, pct
 
 
