@@ -173,15 +173,13 @@ def section5(c):
          "lake at rest against the dam, reflection, overtopping). Here the same DEM against it, case by case. "
          "L1(h) = sum |h_DEM - h_SH| / sum max(h_DEM, h_SH) over the wetted cells, averaged over the records; "
          "near = within 0.1 m of the dam footprint.", ""]
-    rows, lines, figs, dams = [], [], [], []
+    rows, lines, figs = [], [], []
     th = THRESHOLDS["sh_overflow"]
     for label, tag, r in main_cases(c):
         near, far = vm.safe(vm.near_dam_l1, r), vm.safe(vm.near_dam_l1, r, False)
         od, osh = vm.safe(lambda: vm.overflow_dem(r)[0]), vm.safe(lambda: vm.overflow_sh(r)[0])
         rd, rs = vm.retained_percent(r.dir), vm.retained_percent(r.dir, "sh")
         rows.append((label, N(near), N(far), P(rd), P(rs), P(od), P(osh)))
-        if label.startswith("45°"):
-            dams.append((od, osh))
         if not (math.isfinite(od) and math.isfinite(osh)):
             continue
         how = "more than" if osh > od + 0.05 else "less than" if osh < od - 0.05 else "about as much as"
@@ -194,19 +192,7 @@ def section5(c):
         return L + ["No paired run finished."]
     L += [table(["case", "L1 near the dam", "L1 far", "retained DEM", "retained SH", "over the top DEM",
                  "over the top SH"], rows), ""] + lines + [""]
-    return L + step_heights(dams) + figs
-
-
-def step_heights(dams):
-    """Whether the SH step's overflow follows the dam height as the DEM's does (45° P2 dams)."""
-    pts = [(a, b) for a, b in dams if math.isfinite(a) and math.isfinite(b)]
-    if len(pts) < 2:
-        return []
-    sd = max(a for a, _ in pts) - min(a for a, _ in pts)
-    ss = max(b for _, b in pts) - min(b for _, b in pts)
-    return [f"Over the 45° dams of 20–80 mm the DEM's overflow changes by {N(sd)} points, the SH step's by "
-            f"{N(ss)}: " + ("the step hardly sees the dam's height." if ss < 0.25 * sd else
-                            "both follow the dam's height."), ""]
+    return L + ["How the step's overflow follows the dam's height against the DEM's: section 2.", ""] + figs
 
 
 def cost_rows(c):
