@@ -26,6 +26,10 @@ struct Scratch {
   std::vector<double> ds[3], dy[3], f[3], g[3], ps, py, src_s, src_y, theta;
   std::vector<double> beta_s, beta_y;
   std::vector<std::uint8_t> active;
+  // Rest in TVD-NOC (rest.hpp): held cells of the primary and the staggered grid, and per
+  // staggered cell the quarter volumes its four primary corners give it and take from it.
+  std::vector<std::uint8_t> held, held_staggered;
+  std::vector<double> give[4], take[4];
 };
 
 inline Scratch make_scratch(std::size_t n) {
@@ -44,6 +48,12 @@ inline Scratch make_scratch(std::size_t n) {
   s.beta_s.assign(n, 0.0);
   s.beta_y.assign(n, 0.0);
   s.active.assign(n, 0);
+  s.held.assign(n, 0);
+  s.held_staggered.assign(n, 0);
+  for (int q = 0; q < 4; ++q) {
+    s.give[q].assign(n, 0.0);
+    s.take[q].assign(n, 0.0);
+  }
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include "savage_hutter/friction.hpp"
 #include "savage_hutter/limiters.hpp"
 #include "savage_hutter/phases.hpp"
+#include "savage_hutter/rest.hpp"
 
 namespace cf::sh {
 
@@ -28,7 +29,7 @@ void clear(Scratch& sc, std::size_t k) {
 // The predictor at one cell (paper-independent: NT 1990 with f' = A(w) w').
 template <class Law>
 void predict_cell(const Model& m, const Law& law, const Layer& L, const Fields& w, Scratch& sc, double dt,
-                  std::size_t ix, std::size_t k) {
+                  std::size_t ix, std::size_t k, const std::uint8_t* held) {
   const State W = at(w, k);
   const std::uint8_t f = L.source[k];
   const State Ds = (f & src_slope_s) ? slope(m.p.limiter, w, k, 1) : State{};
@@ -50,6 +51,7 @@ void predict_cell(const Model& m, const Law& law, const Layer& L, const Fields& 
            W.hv - ls * fs.hv - ly * gy.hv + 0.5 * dt * S0.hv};
   wp.h = std::max(wp.h, 0.0);
   wp = apply_friction(wp, 0.5 * dt, law, col, dry);
+  if (held && held[k]) wp.hu = wp.hv = 0.0;  // a held cell predicts no velocity (rest.hpp)
   const Velocity Up = velocity(wp, dry);
   const State F = flux_s(wp, Up, P.beta_s), G = flux_y(wp, Up, P.beta_y);
   const State S = driving_source(wp.h, col);
@@ -183,7 +185,7 @@ State correct_cell(const Model& m, const Target& T, const Fields& w, const Scrat
 
 }  // namespace
 
-void noc_predict(const Model& m, const Layer& L, const Fields& src, Scratch& sc, double dt) {
+void noc_predict(const Model& m, const Layer& L, const Fields& src, Scratch& sc, double dt, const std::uint8_t* held) {
   std::visit(
       [&](const auto& law) {
         const long ny = static_cast<long>(m.ny);
@@ -194,14 +196,14 @@ void noc_predict(const Model& m, const Layer& L, const Fields& src, Scratch& sc,
             if (!(L.source[k] & src_fluid) || dry_neighbourhood(src.h(), k, m.nx)) {
               if (sc.active[k]) clear(sc, k);  // an inactive cell's scratch is already zero
             } else
-              predict_cell(m, law, L, src, sc, dt, ix, k);
+              predict_cell(m, law, L, src, sc, dt, ix, k, held);
           }
       },
       m.p.friction);
 }
 
 void noc_correct(const Model& m, const Layer&, const Layer& to, int offset, const Fields& src, Scratch& sc, double dt,
-                 Fields& dst) {
+                 Fields& dst, const std::uint8_t* held_src, std::uint8_t* held_dst) {
   const long ny = static_cast<long>(m.ny);
   const double ls = 0.5 * dt / m.grid.ds, ly = 0.5 * dt / m.grid.dy;
 #pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
@@ -220,10 +222,17 @@ void noc_correct(const Model& m, const Layer&, const Layer& to, int offset, cons
     for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
       const std::size_t t = m.index(ix, static_cast<std::size_t>(iy));
       State r{};
+      bool held = false;
       if (to.target[t] & tgt_update) {
         const Target T = target(m, to, ix, static_cast<std::size_t>(iy), offset);
         if (!inactive(T, sc)) r = correct_cell(m, T, src, sc, dt, t);
+        if (held_src) {  // built from held cells only: at rest (rest.hpp)
+          held = true;
+          for (unsigned q = 0; q < 4; ++q) held = held && (!T.open(q) || held_src[T.src[q]]);
+          if (held) r.hu = r.hv = 0.0;
+        }
       }
+      if (held_dst) held_dst[t] = held;
       dst.h()[t] = r.h;
       dst.hu()[t] = r.hu;
       dst.hv()[t] = r.hv;
@@ -231,11 +240,17 @@ void noc_correct(const Model& m, const Layer&, const Layer& to, int offset, cons
 }
 
 double noc_double_step(const Model& m, Fields& w, Fields& staggered, Scratch& sc, double dt) {
-  noc_predict(m, m.primary, w, sc, dt);
-  noc_correct(m, m.primary, m.staggered, 0, w, sc, dt, staggered);
+  const bool rest = mark_held(m, w, sc);  // rest as a constraint (rest.hpp)
+  const std::uint8_t* held = rest ? sc.held.data() : nullptr;
+  std::uint8_t* held_staggered = rest ? sc.held_staggered.data() : nullptr;
+  noc_predict(m, m.primary, w, sc, dt, held);
+  noc_correct(m, m.primary, m.staggered, 0, w, sc, dt, staggered, held, held_staggered);
+  if (rest) record_given(m, w, sc);
   friction_phase(m, m.staggered, staggered, dt);
-  noc_predict(m, m.staggered, staggered, sc, dt);
-  noc_correct(m, m.staggered, m.primary, -1, staggered, sc, dt, w);
+  noc_predict(m, m.staggered, staggered, sc, dt, held_staggered);
+  if (rest) record_taken(m, staggered, sc);
+  noc_correct(m, m.staggered, m.primary, -1, staggered, sc, dt, w, held_staggered, nullptr);
+  if (rest) return_exchanges(m, w, sc);
   friction_phase(m, m.primary, w, dt);
   return collect_sinks(m, w);
 }

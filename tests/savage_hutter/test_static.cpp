@@ -69,12 +69,12 @@ class StaticPile : public ::testing::TestWithParam<std::tuple<std::string, doubl
 // The static balance along s at rest, |tan(zeta) - K dh/ds| <= tan(delta), with K at rest
 // K_act (physics.hpp), admits dh/ds in [(tan zeta - tan delta) / K,
 // (tan zeta + tan delta) / K]. The pile takes the geometric mean of the two bounds (its tip
-// cell, half full, feels 3/4 of the gradient: still inside). After 1 s its volume is unchanged
-// to 1e-9 and, with the central-upwind scheme, every velocity exactly zero and h unchanged to
-// the last bit (no diffusion between cells at rest). NOC keeps the volume but not the rest:
-// its staggered averaging spreads a film upslope of the pile's tip, which slides (tan(zeta) >
-// tan(delta) and no gradient holds it): printed, docs/savage-hutter.md. A pile 20 % steeper
-// than the balance allows (dh/ds 0.8 x the lower bound) flows, both schemes.
+// cell, half full, feels 15/16 of the gradient between its face depths: still inside). After
+// 1 s, both schemes: its volume unchanged to 1e-9, every velocity exactly zero, and h unchanged:
+// to the last bit in central-upwind (no mass flux between cells at rest), to round-off in NOC
+// (rest.hpp: the staggered averaging's exchanges between held cells are given back, a sum of a
+// few terms of 0.05 m each, so some ulps of 0.05 m, 7e-18 m; bound 1e-15 m, 1e-13 relative).
+// A pile 20 % steeper than the balance allows (dh/ds 0.8 x the lower bound) flows.
 TEST_P(StaticPile, AdmittedPileStaysAtRestSteeperOneFlows) {
   const auto& [scheme, phi, delta] = GetParam();
   const double ka = earth_pressure_s(deg_to_rad(phi), deg_to_rad(delta), true);
@@ -88,11 +88,12 @@ TEST_P(StaticPile, AdmittedPileStaysAtRestSteeperOneFlows) {
       scheme.c_str(), phi, delta, lower, upper, held.volume_change, held.max_dh, held.peak_speed, held.first_motion,
       held.first_s);
   EXPECT_LT(held.volume_change, 1e-9);
-  if (scheme == "central_upwind") {
-    EXPECT_TRUE(held.rest);
-    EXPECT_EQ(held.peak_speed, 0.0);
+  EXPECT_TRUE(held.rest);
+  EXPECT_EQ(held.peak_speed, 0.0);
+  if (scheme == "central_upwind")
     EXPECT_EQ(held.max_dh, 0.0);
-  }
+  else
+    EXPECT_LT(held.max_dh, 1e-15);
   const PileResult steep = pile(scheme, phi, delta, 0.8 * lower);
   std::printf("%s phi/delta %.0f/%.0f: steeper pile: peak speed %.3g m/s, max |dh| %.3g m\n", scheme.c_str(), phi,
               delta, steep.peak_speed, steep.max_dh);
