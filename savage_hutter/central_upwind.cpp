@@ -12,6 +12,7 @@
 #include "savage_hutter/friction.hpp"
 #include "savage_hutter/limiters.hpp"
 #include "savage_hutter/phases.hpp"
+#include "savage_hutter/rest.hpp"
 
 namespace cf::sh {
 
@@ -145,9 +146,11 @@ void central_upwind_rhs(const Model& m, const double* y, Scratch& sc, double* dw
               // Rest as a constraint (docs/physics.md §6): a cell at rest whose driving force
               // (gravity, pressure) the basal friction can hold, mu_s(h) g cos(zeta) h, stays at
               // rest in every stage, so its neighbours at rest see no velocity either.
+              // So does one whose static balance holds with K where it needs it (rest.hpp).
               if (w.hu[k] == 0.0 && w.hv[k] == 0.0) {
                 const double hold = law.static_limit(w.h[k]) * gravity * col.cos_zeta * w.h[k];
-                if (d[1] * d[1] + d[2] * d[2] <= hold * hold) d[1] = d[2] = 0.0;
+                if (d[1] * d[1] + d[2] * d[2] <= hold * hold || stops(m, law, w.h, 0.0, 0.0, ix, k, 1.0))
+                  d[1] = d[2] = 0.0;
               }
             } else if (m.kind[k] == cell_sink) {
               out += (sc.f[0][k - 1] - sc.f[0][k]) * m.grid.dy + (sc.g[0][k - m.nx] - sc.g[0][k]) * m.grid.ds;

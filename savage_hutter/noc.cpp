@@ -240,7 +240,7 @@ void noc_correct(const Model& m, const Layer&, const Layer& to, int offset, cons
 }
 
 double noc_double_step(const Model& m, Fields& w, Fields& staggered, Scratch& sc, double dt) {
-  const bool rest = mark_held(m, w, sc);  // rest as a constraint (rest.hpp)
+  const bool rest = mark_held(m, w, sc, 2.0 * dt);  // rest as a constraint (rest.hpp)
   const std::uint8_t* held = rest ? sc.held.data() : nullptr;
   std::uint8_t* held_staggered = rest ? sc.held_staggered.data() : nullptr;
   noc_predict(m, m.primary, w, sc, dt, held);

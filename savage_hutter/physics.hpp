@@ -104,10 +104,12 @@ struct Pressure {
 
 // At rest K is indeterminate between K_act and K_pass (docs/physics.md §6): the Savage-Hutter
 // coefficients are those of a yielding material, expanding or contracting. K follows a
-// threshold on the strain rate e = d_s u (d_y v across): K_act for e >= 0 (and so at rest, the
-// branch the static balance of a pile against the dam needs least pressure for), K_pass for
-// e <= -rest_strain_rate, linear in e between. A velocity difference of round-off between
-// neighbours no longer switches K by a factor of about 5.
+// threshold on the strain rate e = d_s u (d_y v across) where the material moves: K_act for
+// e >= 0 (a held cell at rest takes the K its balance needs: rest.hpp), K_pass for
+// e <= -rest_strain_rate, linear between. The scale is that of the stopping projection
+// (docs/physics.md §6, "K of the moving material"): a cell it has just stopped next to one still moving makes
+// e of up to CFL mu g cos(zeta) / (2 a), 0.4 - 1.6 /s in the default case (a the wave speed),
+// which must not switch K by its factor of about 5 between neighbours.
 inline constexpr double rest_strain_rate = 1.0;  // 1/s
 
 // The passive weight in [0, 1] of a velocity difference du over two cells of length dx:

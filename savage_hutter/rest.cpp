@@ -19,35 +19,12 @@ unsigned held_around(const Model& m, const Scratch& sc, std::size_t t) {
   return n;
 }
 
-// The depths at the two faces of cell k along `stride` (the mean with an open neighbour, the
-// linear profile's depth at a wall).
-void face_depths(const Model& m, const double* h, std::size_t k, std::size_t stride, double& minus, double& plus) {
-  const int side = wall_side(m, k, stride);
-  const double wall = h[k] + 0.5 * side * wall_slope(h, k, stride, side);
-  minus = m.kind[k - stride] == cell_solid ? wall : 0.5 * (h[k] + h[k - stride]);
-  plus = m.kind[k + stride] == cell_solid ? wall : 0.5 * (h[k] + h[k + stride]);
-}
-
-template <class Law>
-bool balanced(const Model& m, const Law& law, const double* h, std::size_t ix, std::size_t k) {
-  const Column& c = m.primary.column[ix];
-  const double g_cos = gravity * c.cos_zeta;
-  const double beta_s = m.p.k.s_active * g_cos, beta_y = m.p.k.y_active[0] * g_cos;  // K at rest: physics.hpp
-  double sm, sp, ym, yp;
-  face_depths(m, h, k, 1, sm, sp);
-  face_depths(m, h, k, m.nx, ym, yp);
-  const double ds = h[k] * gravity * c.sin_zeta - (pressure(sp, beta_s) - pressure(sm, beta_s)) / m.grid.ds;
-  const double dy = -(pressure(yp, beta_y) - pressure(ym, beta_y)) / m.grid.dy;
-  const double hold = law.static_limit(h[k]) * g_cos * h[k];
-  return ds * ds + dy * dy <= hold * hold;
-}
-
 }  // namespace
 
-bool mark_held(const Model& m, const Fields& w, Scratch& sc) {
+bool mark_held(const Model& m, Fields& w, Scratch& sc, double dt) {
   const double* h = w.h();
-  const double* hu = w.hu();
-  const double* hv = w.hv();
+  double* hu = w.hu();
+  double* hv = w.hv();
   const long ny = static_cast<long>(m.ny);
   bool any = false;
   std::visit(
@@ -56,8 +33,9 @@ bool mark_held(const Model& m, const Fields& w, Scratch& sc) {
         for (long iy = 1; iy < ny - 1; ++iy)
           for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
             const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
-            bool held = m.kind[k] == cell_fluid && hu[k] == 0.0 && hv[k] == 0.0;
-            if (held && wet(h[k], m.p.dry_depth)) held = balanced(m, law, h, ix, k);
+            bool held = m.kind[k] == cell_fluid;
+            if (held && wet(h[k], m.p.dry_depth)) held = stops(m, law, h, hu[k], hv[k], ix, k, dt);
+            if (held) hu[k] = hv[k] = 0.0;
             sc.held[k] = held;
             any = any || (held && h[k] > 0.0);
           }

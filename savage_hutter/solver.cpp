@@ -10,6 +10,7 @@
 #include "core/netcdf.hpp"
 #include "savage_hutter/noc.hpp"
 #include "savage_hutter/phases.hpp"
+#include "savage_hutter/rest.hpp"
 
 namespace cf::sh {
 
@@ -134,6 +135,7 @@ double step(Solver& S, double until) {
     }
     S.steps += 2;
   } else {
+    mark_held(m, S.w, S.scratch, dt);  // the stopping projection with K at rest (rest.hpp)
     S.outflow += central_upwind_step(m, S.w, S.scratch, *S.arkode, S.t, dt);
     if (dam) S.over_dam += dam_phase(m, S.w, S.dam, dt);
     S.steps += 1;

@@ -67,20 +67,21 @@ PileResult pile(const std::string& scheme, double phi, double delta, double slop
 class StaticPile : public ::testing::TestWithParam<std::tuple<std::string, double, double>> {};
 
 // The static balance along s at rest, |tan(zeta) - K dh/ds| <= tan(delta), with K at rest
-// K_act (physics.hpp), admits dh/ds in [(tan zeta - tan delta) / K,
-// (tan zeta + tan delta) / K]. The pile takes the geometric mean of the two bounds (its tip
-// cell, half full, feels 15/16 of the gradient between its face depths: still inside). After
-// 1 s, both schemes: its volume unchanged to 1e-9, every velocity exactly zero, and h unchanged:
-// to the last bit in central-upwind (no mass flux between cells at rest), to round-off in NOC
-// (rest.hpp: the staggered averaging's exchanges between held cells are given back, a sum of a
-// few terms of 0.05 m each, so some ulps of 0.05 m, 7e-18 m; bound 1e-15 m, 1e-13 relative).
-// A pile 20 % steeper than the balance allows (dh/ds 0.8 x the lower bound) flows.
+// anywhere in [K_act, K_pass] as the balance needs (rest.hpp), admits dh/ds in
+// [(tan zeta - tan delta) / K_pass, (tan zeta + tan delta) / K_act]. The pile takes the
+// geometric mean of the two bounds (its tip cell, half full, feels 15/16 of the gradient
+// between its face depths: still inside). After 1 s, both schemes: its volume unchanged to
+// 1e-9, every velocity exactly zero, and h unchanged: to the last bit in central-upwind (no
+// mass flux between cells at rest), to round-off in NOC (rest.hpp: the staggered averaging's
+// exchanges between held cells are given back, a sum of a few terms of 0.05 m each, so some
+// ulps of 0.05 m; bound 1e-15 m, 2e-14 relative). A pile 20 % steeper than the balance allows
+// (dh/ds 0.8 x the lower bound, its surface closer to the bed's 40 deg) flows.
 TEST_P(StaticPile, AdmittedPileStaysAtRestSteeperOneFlows) {
   const auto& [scheme, phi, delta] = GetParam();
   const double ka = earth_pressure_s(deg_to_rad(phi), deg_to_rad(delta), true);
-  const double k = ka;
+  const double kp = earth_pressure_s(deg_to_rad(phi), deg_to_rad(delta), false);
   const double tz = std::tan(deg_to_rad(40.0)), td = std::tan(deg_to_rad(delta));
-  const double lower = (tz - td) / k, upper = (tz + td) / k;
+  const double lower = (tz - td) / kp, upper = (tz + td) / ka;
   const PileResult held = pile(scheme, phi, delta, std::sqrt(lower * upper));
   std::printf(
       "%s phi/delta %.0f/%.0f: dh/ds in [%.3f, %.3f]; admitted pile: volume change %.3g, max |dh| %.3g m, "
