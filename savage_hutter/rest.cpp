@@ -44,38 +44,45 @@ bool mark_held(const Model& m, Fields& w, Scratch& sc, double dt) {
   return any;
 }
 
-void record_given(const Model& m, const Fields& primary, Scratch& sc) {
-  const double* h = primary.h();
+namespace {
+
+// f(t) for every staggered cell t with two held corners or more: the only ones an exchange
+// between held cells passes through.
+template <class F>
+void for_held_pairs(const Model& m, const Scratch& sc, F&& f) {
   const long ny = static_cast<long>(m.ny);
 #pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
   for (long iy = 1; iy < ny - 2; ++iy)
     for (std::size_t ix = 1; ix + 2 < m.nx; ++ix) {
       const std::size_t t = m.index(ix, static_cast<std::size_t>(iy));
-      const std::uint16_t flags = m.staggered.target[t];
-      if (!(flags & tgt_update) || held_around(m, sc, t) < 2) continue;  // no pair to give back
-      for (unsigned q = 0; q < 4; ++q) {
-        const std::size_t p = corner(m, t, q);
-        const double ss = (q & 1u) ? -0.25 : 0.25, sy = (q >> 1) ? -0.25 : 0.25;  // as noc.cpp row_terms
-        sc.give[q][t] = (flags & (1u << q)) ? 0.25 * (h[p] + ss * sc.ds[0][p] + sy * sc.dy[0][p]) : 0.0;
-      }
+      if ((m.staggered.target[t] & tgt_update) && held_around(m, sc, t) >= 2) f(t);
     }
+}
+
+}  // namespace
+
+void record_given(const Model& m, const Fields& primary, Scratch& sc) {
+  const double* h = primary.h();
+  for_held_pairs(m, sc, [&](std::size_t t) {
+    const std::uint16_t flags = m.staggered.target[t];
+    for (unsigned q = 0; q < 4; ++q) {
+      const std::size_t p = corner(m, t, q);
+      const double ss = (q & 1u) ? -0.25 : 0.25, sy = (q >> 1) ? -0.25 : 0.25;  // as noc.cpp row_terms
+      sc.give[q][t] = (flags & (1u << q)) ? 0.25 * (h[p] + ss * sc.ds[0][p] + sy * sc.dy[0][p]) : 0.0;
+    }
+  });
 }
 
 void record_taken(const Model& m, const Fields& staggered, Scratch& sc) {
   const double* h = staggered.h();
-  const long ny = static_cast<long>(m.ny);
-#pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
-  for (long iy = 1; iy < ny - 2; ++iy)
-    for (std::size_t ix = 1; ix + 2 < m.nx; ++ix) {
-      const std::size_t t = m.index(ix, static_cast<std::size_t>(iy));
-      if (!(m.staggered.target[t] & tgt_update) || held_around(m, sc, t) < 2) continue;
-      for (unsigned q = 0; q < 4; ++q) {
-        // Primary corner q takes t as its quarter 3 - q: the part of t on q's side.
-        const double ss = (q & 1u) ? 0.25 : -0.25, sy = (q >> 1) ? 0.25 : -0.25;
-        const bool open = m.primary.target[corner(m, t, q)] & tgt_update;
-        sc.take[q][t] = open ? 0.25 * (h[t] + ss * sc.ds[0][t] + sy * sc.dy[0][t]) : 0.0;
-      }
+  for_held_pairs(m, sc, [&](std::size_t t) {
+    for (unsigned q = 0; q < 4; ++q) {
+      // Primary corner q takes t as its quarter 3 - q: the part of t on q's side.
+      const double ss = (q & 1u) ? 0.25 : -0.25, sy = (q >> 1) ? 0.25 : -0.25;
+      const bool open = m.primary.target[corner(m, t, q)] & tgt_update;
+      sc.take[q][t] = open ? 0.25 * (h[t] + ss * sc.ds[0][t] + sy * sc.dy[0][t]) : 0.0;
     }
+  });
 }
 
 void return_exchanges(const Model& m, Fields& w, const Scratch& sc) {
