@@ -11,11 +11,7 @@ Params make_params(const Case& c, const Settings& s) {
   p.dry_depth = s.dry_depth;
   const double phi = deg_to_rad(c.material.internal_friction_deg);
   const double delta = deg_to_rad(c.material.basal_friction_deg);
-  if (s.friction == Friction::coulomb)
-    p.friction = Coulomb{std::tan(delta)};
-  else
-    p.friction = Pouliquen{std::tan(deg_to_rad(s.pouliquen_delta1_deg)), std::tan(deg_to_rad(s.pouliquen_delta2_deg)),
-                           s.pouliquen_beta, s.pouliquen_L, s.pouliquen_gamma};
+  p.friction = s.friction;
   p.cfl = s.cfl;
   p.bulk_density = c.material.density * c.material.bulk_solid_fraction;
   p.k = earth_pressure_table(phi, delta, s.earth_pressure == EarthPressure::isotropic);

@@ -18,10 +18,9 @@ constexpr std::string_view schemes[] = {"noc", "central_upwind"};
 constexpr std::string_view limiters[] = {"minmod", "superbee", "woodward", "vanleer"};
 constexpr std::string_view earth_pressures[] = {"savage_hutter", "isotropic"};
 constexpr std::string_view obstacles[] = {"wall", "topography"};
-constexpr std::string_view frictions[] = {"coulomb", "pouliquen"};
 
 // docs/physics.md §3 and §6.
-constexpr KeySpec keys[] = {
+constexpr KeySpec head[] = {
     {.name = "cells_s",
      .type = integer,
      .unit = "count",
@@ -57,32 +56,12 @@ constexpr KeySpec keys[] = {
                 "in both schemes; \"topography\" names the same treatment (docs/savage-hutter.md)"},
     {.name = "friction",
      .type = choice,
-     .choices = frictions,
+     .choices = FrictionLaws::names,
      .meaning = "basal friction: tan(delta), or Pouliquen-Forterre mu(h, Fr) with its static branch through h_stop"},
-    {.name = "pouliquen_delta1_deg",
-     .number = 21.0,
-     .unit = "deg",
-     .range = Range::open(0.0, 90.0),
-     .meaning = "delta1 of the Pouliquen-Forterre law (Forterre & Pouliquen 2003, glass beads)"},
-    {.name = "pouliquen_delta2_deg",
-     .number = 33.0,
-     .unit = "deg",
-     .range = Range::open(0.0, 90.0),
-     .meaning = "delta2 of the Pouliquen-Forterre law",
-     .allowed_doc = "larger than pouliquen_delta1_deg"},
-    {.name = "pouliquen_beta",
-     .number = 0.136,
-     .range = Range::positive(),
-     .meaning = "beta of the Pouliquen-Forterre law"},
-    {.name = "pouliquen_L",
-     .number = 0.0026,
-     .unit = "m",
-     .range = Range::positive(),
-     .meaning = "L of the Pouliquen-Forterre law (0.65 d for d = 4 mm)"},
-    {.name = "pouliquen_gamma",
-     .number = 0.77,
-     .range = Range::non_negative(),
-     .meaning = "Gamma of the Pouliquen-Forterre law (0: Pouliquen 1999)"},
+};
+
+// After the friction key: the keys of every law (friction.hpp), then these.
+constexpr KeySpec tail[] = {
     {.name = "initial_file",
      .type = string,
      .meaning = "h(y, s) (and u, v) on exactly the grid's s, y (else exit 2) instead of the cap; relative to the "
@@ -90,6 +69,8 @@ constexpr KeySpec keys[] = {
      .allowed_doc = "netCDF file"},
     threads_key,
 };
+
+constexpr auto keys = concat_keys(std::to_array(head), FrictionLaws::keys, std::to_array(tail));
 
 }  // namespace
 
@@ -114,14 +95,7 @@ Settings read_settings(Case& c) {
   // The dam is a bed step of its height (dam.hpp) whichever is chosen: "topography" names the same
   // treatment, kept so that older cases read.
   r.choice("obstacle");
-  s.friction = r.choice("friction") == "coulomb" ? Friction::coulomb : Friction::pouliquen;
-  s.pouliquen_delta1_deg = r.real("pouliquen_delta1_deg");
-  s.pouliquen_delta2_deg = r.real("pouliquen_delta2_deg");
-  s.pouliquen_beta = r.real("pouliquen_beta");
-  s.pouliquen_L = r.real("pouliquen_L");
-  s.pouliquen_gamma = r.real("pouliquen_gamma");
-  if (s.pouliquen_delta2_deg <= s.pouliquen_delta1_deg)
-    r.fail("pouliquen_delta2_deg", "must be larger than sh.pouliquen_delta1_deg");
+  s.friction = FrictionLaws::read(r, c, r.choice("friction"));
   const std::string file = r.text("initial_file");
   if (!file.empty()) {
     std::filesystem::path f(file);

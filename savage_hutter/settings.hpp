@@ -7,13 +7,13 @@
 #include "core/case.hpp"
 #include "core/keys.hpp"
 #include "core/run_options.hpp"
+#include "savage_hutter/friction.hpp"
 
 namespace cf::sh {
 
 enum class Scheme { noc, central_upwind };
 enum class Limiter { minmod, superbee, woodward, vanleer };
 enum class EarthPressure { savage_hutter, isotropic };
-enum class Friction { coulomb, pouliquen };
 
 struct Settings {
   long cells_s = 383;  // about 5 mm on the 1.915 m chute
@@ -23,9 +23,7 @@ struct Settings {
   double cfl = 0.45;
   double dry_depth = 1e-4;  // m
   EarthPressure earth_pressure = EarthPressure::savage_hutter;
-  Friction friction = Friction::coulomb;
-  // Pouliquen-Forterre (friction_pouliquen.hpp); the defaults are in the key table (settings.cpp).
-  double pouliquen_delta1_deg = 0, pouliquen_delta2_deg = 0, pouliquen_beta = 0, pouliquen_L = 0, pouliquen_gamma = 0;
+  FrictionLaw friction = Coulomb{};    // sh.friction with its parameters (friction.hpp)
   std::filesystem::path initial_file;  // netCDF with h (and u, v) on s, y
   long threads = 0;
 };
