@@ -77,8 +77,11 @@ inline Balance static_balance(const Model& m, const Law& law, const double* h, s
 template <class Law>
 inline bool stops(const Model& m, const Law& law, const double* h, double hu, double hv, std::size_t ix, std::size_t k,
                   double dt) {
+  const double momentum = std::hypot(hu, hv);
+  if (momentum > dt * law.static_limit(h[k]) * gravity * m.primary.column[ix].cos_zeta * h[k])
+    return false;  // faster than the friction stops in dt, whatever drives it
   const Balance b = static_balance(m, law, h, ix, k);
-  return std::hypot(hu, hv) + dt * b.drive <= dt * b.hold;
+  return momentum + dt * b.drive <= dt * b.hold;
 }
 
 // Sets sc.held on the primary grid from w: the fluid cells without velocity (h below the dry
