@@ -72,6 +72,7 @@ DemInput open_dem(const std::filesystem::path& path, const std::vector<std::stri
   for (double& r : d.radius) r *= 0.5;
   d.mass_retained = f.get_double(dem_nc::mass_retained.name);
   d.front_s = f.get_double(dem_nc::front_s.name);
+  d.at_rest = f.att_text(nc::att_stop_reason) == nc::stop_at_rest;
   if (d.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
   if (!std::is_sorted(d.time.begin(), d.time.end()))
     throw InputError(fmt::format("{}: time is not increasing", path.string()));
@@ -128,6 +129,7 @@ ShInput open_sh(const std::filesystem::path& path, const std::vector<std::string
   sh.grid.y = f.get_double(grid_nc::y.name);
   sh.mass_retained = f.get_double(sh_nc::mass_retained.name);
   sh.front_s = f.get_double(sh_nc::front_s.name);
+  sh.at_rest = f.att_text(nc::att_stop_reason) == nc::stop_at_rest;
   if (sh.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
   if (!std::is_sorted(sh.time.begin(), sh.time.end()))
     throw InputError(fmt::format("{}: time is not increasing", path.string()));
@@ -196,16 +198,26 @@ double record_time_tolerance(const std::filesystem::path& dem_nc) {
 }
 
 TimeMatch match_times(std::span<const double> dem, std::span<const double> sh, const std::string& dem_name,
-                      const std::string& sh_name, double tol) {
+                      const std::string& sh_name, double tol, bool dem_held, bool sh_held) {
   TimeMatch m;
   for (std::size_t k = 0; k < dem.size(); ++k) {
-    if (dem[k] < sh.front() - tol || dem[k] > sh.back() + tol) continue;
+    if (dem[k] < sh.front() - tol || (dem[k] > sh.back() + tol && !sh_held)) continue;
     m.dem_records.push_back(k);
+    if (dem[k] > sh.back() + tol) {  // the SH held at its last record
+      m.times.push_back(dem[k]);
+      continue;
+    }
     const auto it = std::lower_bound(sh.begin(), sh.end(), dem[k] - tol);
     const bool matched = it != sh.end() && std::abs(*it - dem[k]) <= tol;
     m.times.push_back(matched ? *it : dem[k]);
     if (!matched) m.exact = false;
   }
+  if (dem_held && !m.dem_records.empty())
+    for (const double t : sh)
+      if (t > dem.back() + tol) {  // the DEM held at its last record
+        m.dem_records.push_back(dem.size() - 1);
+        m.times.push_back(t);
+      }
   if (m.dem_records.empty())
     throw InputError(fmt::format("the time ranges do not overlap: {} has t in [{}, {}] s, {} has t in [{}, {}] s",
                                  dem_name, dem.front(), dem.back(), sh_name, sh.front(), sh.back()));

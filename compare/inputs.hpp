@@ -51,6 +51,7 @@ struct DemInput {
   Case kase;
   std::vector<double> time, mass, radius, mass_retained, front_s;
   std::size_t particles = 0;
+  bool at_rest = false;  // the run ended at rest (global attribute stop_reason): held beyond its end
 };
 DemInput open_dem(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 // Active particles of record `k` in the chute frame, with mass, radius and base forces.
@@ -62,6 +63,7 @@ struct ShInput {
   Grid grid;
   std::vector<double> time, mass_retained, front_s;
   std::vector<std::uint8_t> solid;
+  bool at_rest = false;  // as DemInput::at_rest
 };
 // The grid is the file's s, y; InputError unless they are the cell centres of `make_grid`
 // over the chute of `expected` (the DEM's case).
@@ -80,14 +82,16 @@ double interpolate(std::span<const double> series, const Bracket& b);
 // The comparison times: the DEM records inside the SH time range. InputError if none;
 // `exact` tells whether each has an SH record at the same time (within `tolerance`: the DEM
 // writes the step nearest each output time, so half a DEM time step; see
-// record_time_tolerance).
+// record_time_tolerance). A run that ended at rest (`dem_held`, `sh_held`) is held at its last
+// record beyond its end: the DEM records after the SH's end are kept (the SH at its last
+// record), the SH times after the DEM's end are added with the DEM's last record.
 struct TimeMatch {
   std::vector<std::size_t> dem_records;
   std::vector<double> times;  // per record: the SH time it matches, else the DEM time
   bool exact = true;
 };
 TimeMatch match_times(std::span<const double> dem, std::span<const double> sh, const std::string& dem_name,
-                      const std::string& sh_name, double tolerance = 1e-6);
+                      const std::string& sh_name, double tolerance = 1e-6, bool dem_held = false, bool sh_held = false);
 // Half the DEM time step stored in dem.nc (global attribute `time_step`), at least 1e-6 s.
 double record_time_tolerance(const std::filesystem::path& dem_nc);
 

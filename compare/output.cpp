@@ -98,7 +98,11 @@ void define_output(nc::Writer& w, const Case& c, const Grid& g, const Chute& chu
   w.var(nc::VarSpec{compare_nc::time});
   define_grid_coordinates(w);
   w.var(nc::VarSpec{station_s});
-  for (const nc::Var& f : fields) w.var(nc::VarSpec{f, {}, true, true});
+  for (const nc::Var& f : fields) {
+    nc::VarSpec spec{f, {}, true, true};
+    spec.significant_bits = field_significant_bits;
+    w.var(spec);
+  }
   const int b = w.var(nc::VarSpec{breakdown});
   std::vector<int> masks;
   for (const Indicator& i : indicators) masks.push_back(i.bit);

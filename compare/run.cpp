@@ -154,7 +154,13 @@ void run(const std::filesystem::path& dem_nc, const std::filesystem::path& sh_nc
   Case kase = dem.kase;
   const Settings s = read_settings(kase);  // records [compare] in the resolved case
   set_threads(s.threads);
-  const TimeMatch tm = match_times(dem.time, sh.time, dn, sn, record_time_tolerance(dem_nc));
+  const TimeMatch tm = match_times(dem.time, sh.time, dn, sn, record_time_tolerance(dem_nc), dem.at_rest, sh.at_rest);
+  if (dem.at_rest && tm.times.back() > dem.time.back())
+    o.log.info("compare: the DEM came to rest at t = {:.3f} s; held at its last record to t = {:.3f} s",
+               dem.time.back(), tm.times.back());
+  if (sh.at_rest && tm.times.back() > sh.time.back())
+    o.log.info("compare: the SH came to rest at t = {:.3f} s; held at its last record to t = {:.3f} s", sh.time.back(),
+               tm.times.back());
   if (!tm.exact)
     o.log.warn(
         "the output times of {} and {} differ: the SH fields are interpolated linearly in time to the {} "

@@ -180,6 +180,9 @@ void read_output(Case& c) {
   p.snapshot_times = r.reals("snapshot_times");
   p.retained_length = r.real("retained_length");
   p.rest_speed = r.real("rest_speed");
+  p.stop_at_rest = r.flag("stop_at_rest");
+  p.rest_energy_fraction = r.real("rest_energy_fraction");
+  p.rest_hold_time = r.real("rest_hold_time");
   p.checkpoint_interval = r.real("checkpoint_interval");
   p.vtk = r.flag("vtk");
   r.finish();

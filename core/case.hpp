@@ -43,6 +43,9 @@ struct OutputParams {
   std::vector<double> snapshot_times;  // always written as well
   double retained_length = 0.3;        // m upstream of the dam face (at most; not into the cap)
   double rest_speed = 0.02;            // m/s
+  bool stop_at_rest = true;            // end before end_time once at rest (rest_energy_fraction, rest_hold_time)
+  double rest_energy_fraction = 0.01;  // of the peak kinetic energy (DEM)
+  double rest_hold_time = 0.2;         // s
   double checkpoint_interval = 300.0;  // s of wall time
   bool vtk = false;
 };

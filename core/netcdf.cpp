@@ -83,22 +83,19 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   check(nc_create(temp_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_), "create");
 }
 
-Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)) {
+Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)), in_place_(true) {
   if (!std::filesystem::exists(final_)) throw InputError(fmt::format("{}: no such file to continue", final_.string()));
-  temp_ = temporary_name(final_);
-  std::filesystem::copy_file(final_, temp_, std::filesystem::copy_options::overwrite_existing);
+  temp_ = final_;
   small_chunk_cache();
-  const int status = nc_open(temp_.c_str(), NC_WRITE, &ncid_);
-  if (status != NC_NOERR) {
-    std::error_code ec;
-    std::filesystem::remove(temp_, ec);
+  const int status = nc_open(final_.c_str(), NC_WRITE, &ncid_);
+  if (status != NC_NOERR)
     throw InputError(fmt::format("{}: cannot continue the file: {}", final_.string(), nc_strerror(status)));
-  }
 }
 
 Writer::~Writer() {
   if (committed_) return;
   if (ncid_ >= 0 && nc_close(ncid_) != NC_NOERR) close_failed_ = true;
+  if (in_place_) return;  // what it held before stays
   std::error_code ec;
   std::filesystem::remove(temp_, ec);
 }
@@ -149,6 +146,8 @@ int Writer::var(const VarSpec& spec) {
     }
     check(nc_def_var_chunking(ncid_, varid, NC_CHUNKED, chunks.data()), "chunk " + spec.name);
     if (spec.deflate) check(nc_def_var_deflate(ncid_, varid, 1, 1, 1), "deflate " + spec.name);
+    if (spec.significant_bits > 0 && (spec.type == NC_FLOAT || spec.type == NC_DOUBLE))
+      check(nc_def_var_quantize(ncid_, varid, NC_QUANTIZE_BITROUND, spec.significant_bits), "quantize " + spec.name);
   }
   if (spec.fill) {
     if (spec.type == NC_FLOAT) {
@@ -236,6 +235,11 @@ int Writer::id(std::string_view var_name) const {
 
 void Writer::sync() { check(nc_sync(ncid_), "sync"); }
 
+void Writer::redefine() {
+  const int redef = nc_redef(ncid_);
+  if (redef != NC_EINDEFINE) check(redef, "define mode");
+}
+
 void Writer::commit(std::string_view status) {
   if (committed_) return;
   const int redef = nc_redef(ncid_);  // netCDF-4: attributes may change after end_define
@@ -249,14 +253,15 @@ void Writer::commit(std::string_view status) {
   if (closed != NC_NOERR) {
     close_failed_ = true;
     std::error_code ec;
-    std::filesystem::remove(temp_, ec);
+    if (!in_place_) std::filesystem::remove(temp_, ec);
     committed_ = true;  // nothing left to clean up
     throw RunError(
         fmt::format("{}: netCDF close failed (is the disk full?): {}", final_.string(), nc_strerror(closed)));
   }
+  committed_ = true;
+  if (in_place_) return;
   std::error_code ec;
   std::filesystem::rename(temp_, final_, ec);
-  committed_ = true;
   if (ec) {
     std::filesystem::remove(temp_, ec);
     throw RunError(fmt::format("{}: cannot rename the finished file into place: {}", final_.string(), ec.message()));

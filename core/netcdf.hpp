@@ -2,7 +2,8 @@
 // A thin RAII layer over the netCDF-C API (netcdf-cxx4 is unmaintained). A Writer creates a
 // netCDF-4 file under a temporary name in the target directory and renames it to its final
 // name only on commit(); a Writer destroyed without commit removes the temporary, so no
-// output is ever left half-written under its final name. Errors carry the file name.
+// output is ever left half-written under its final name (except one continued in place with
+// Append, whose status attribute says `running` meanwhile). Errors carry the file name.
 #include <netcdf.h>
 
 #include <array>
@@ -41,6 +42,9 @@ struct VarSpec {
   std::vector<std::size_t> chunks;  // empty: one record of the unlimited dimension, whole otherwise
   bool deflate = true;
   bool fill = false;  // declare _FillValue (NaN for floats) for masked fields
+  // Floats: keep this many significant bits of the mantissa (netCDF BitRound quantization,
+  // relative error at most 2^-(bits+1)), so that the deflate has less noise to store; 0: all.
+  int significant_bits = 0;
 
   VarSpec() = default;
   VarSpec(std::string name_, nc_type type_, std::vector<std::string> dims_, std::string units_, std::string long_name_,
@@ -66,14 +70,24 @@ inline constexpr std::string_view att_case = "case";
 inline constexpr std::string_view att_status = "status", status_running = "running", status_complete = "complete",
                                   status_interrupted = "interrupted";
 
+// Global attributes of dem.nc and sh.nc written when the run ends: the time of its last step,
+// s, and why it ended there (output.stop_at_rest, core/rest.hpp): at rest, at
+// output.end_time, or interrupted. compare holds a run that ended at rest at its last record.
+inline constexpr std::string_view att_stop_time = "stop_time", att_stop_reason = "stop_reason",
+                                  stop_at_rest = "at_rest", stop_end_time = "end_time",
+                                  stop_interrupted = "interrupted";
+
 // Tag of the Writer that continues an existing file.
 struct Append {};
 
 class Writer {
  public:
   explicit Writer(std::filesystem::path final_path);
-  // Continue the existing file final_path (e.g. a resumed run): it is copied to the temporary
-  // name and opened there for writing; commit() replaces it.
+  // Continue the existing file final_path (a checkpointed or resumed run) in place, without a
+  // copy: it is opened for writing under its final name, and commit() sets the status and
+  // closes it. Only a file that says so in its status (`running`) should be continued: a
+  // process killed while it writes may leave it unreadable (its records up to the last commit
+  // are in the DEM checkpoint's count; docs/dem.md).
   Writer(std::filesystem::path final_path, Append);
   ~Writer();
   Writer(const Writer&) = delete;
@@ -105,6 +119,9 @@ class Writer {
            const signed char* data);
   int id(std::string_view var_name) const;
   void sync();
+  // Back to define mode after end_define (netCDF-4 leaves it at the next put or commit), to set
+  // attributes at the end of a run.
+  void redefine();
   // Set the global attribute `status`, close and rename to the final name. After commit the
   // Writer is inert; a failed close removes the temporary and throws RunError.
   void commit(std::string_view status = status_complete);
@@ -115,6 +132,7 @@ class Writer {
   std::filesystem::path final_, temp_;
   int ncid_ = -1;
   bool committed_ = false;
+  bool in_place_ = false;  // Append: no temporary
 };
 
 // Read access; every failure is an InputError naming the file and the variable.

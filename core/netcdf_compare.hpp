@@ -22,6 +22,12 @@ inline constexpr Var time{"time", NC_DOUBLE, series, "s", "time since release", 
 inline constexpr Var station_s{
     "station_s", NC_DOUBLE, {dim_station}, "m", "s of the side-view profile station (on y = 0)"};
 
+// The significant bits the (time, y, s) float fields keep (nc::VarSpec::significant_bits): a
+// relative error of at most 2^-11 = 4.9e-4, well below the coarse-graining's own scatter (a
+// cell's DEM value averages a few tens of particles); it takes compare.nc to about 0.6 of its
+// size at full precision (docs/performance.md).
+inline constexpr int field_significant_bits = 10;
+
 // (time, y, s) float fields, NaN where undefined, in the order the writer fills them.
 inline constexpr Var fields[] = {
     {"h_dem", NC_FLOAT, field, "m", "DEM mass-equivalent depth m_A / (density bulk_solid_fraction)"},

@@ -92,7 +92,14 @@ DemOutput open_output(const std::filesystem::path& path, const Case& c, const Sy
   return out;
 }
 
-void write_record(DemOutput& out, std::size_t rec, const System& s, const Case& c) {
+double max_speed(const Particles& p) {
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.active[i]) v2 = std::max(v2, dot(p.velocity[i], p.velocity[i]));
+  return std::sqrt(v2);
+}
+
+Scalars write_record(DemOutput& out, std::size_t rec, const System& s, const Case& c) {
   nc::Writer& w = *out.writer;
   const Particles& p = s.p;
   const Chute& ch = *s.walls.chute;
@@ -142,6 +149,7 @@ void write_record(DemOutput& out, std::size_t rec, const System& s, const Case& 
   if (!std::isfinite(sc.kinetic_energy))  // written first, so that dem.nc shows it; then exit 3
     throw RunError(fmt::format("t = {:.6f} s: the kinetic energy is {} (NaN or overflow in the particle state)", t,
                                sc.kinetic_energy));
+  return sc;
 }
 
 void write_vtk(const std::filesystem::path& dir, std::size_t rec, const System& s) {

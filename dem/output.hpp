@@ -33,7 +33,10 @@ struct DemOutput {
 // A new dem.nc (static fields written), or the existing one continued (resume).
 DemOutput open_output(const std::filesystem::path& path, const Case& c, const System& s, bool append,
                       const std::string& note);
-void write_record(DemOutput& out, std::size_t record, const System& s, const Case& c);
+// Writes the record and returns its scalars.
+Scalars write_record(DemOutput& out, std::size_t record, const System& s, const Case& c);
+// The largest speed of an active particle, m/s (0 with none).
+double max_speed(const Particles& p);
 // VTK XML unstructured grid of the active particles: DIR/vtk/dem_NNNN.vtu; the collection
 // DIR/dem.pvd lists the records 0..records-1 at their times.
 void write_vtk(const std::filesystem::path& dir, std::size_t record, const System& s);

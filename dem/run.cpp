@@ -11,6 +11,7 @@
 
 #include "core/case_keys.hpp"
 #include "core/error.hpp"
+#include "core/rest.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/output.hpp"
 #include "dem/release.hpp"
@@ -135,9 +136,28 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
   const auto wall0 = Clock::now();
   const double wall_before = info.wall_time;
   double output_wall = 0.0;  // records and checkpoints: must not stall the loop
-  // dem.nc is committed at each checkpoint: "running" until the run has stopped (its status).
+  // Stop at rest (core/rest.hpp), checked at each record.
+  RestHold hold{info.rest_since};
+  bool at_rest = false;
+  auto check_rest = [&](const Scalars& sc) {
+    info.rest_peak = std::max(info.rest_peak, sc.kinetic_energy);
+    if (!c.output.stop_at_rest) return;
+    const bool still =
+        sc.kinetic_energy <= c.output.rest_energy_fraction * info.rest_peak && max_speed(s.p) < c.output.rest_speed;
+    at_rest = held(hold, still, s.time, c.output.rest_hold_time);
+    info.rest_since = hold.since;
+  };
+  // dem.nc is committed at each checkpoint: "running" until the run has stopped (its status),
+  // then with the time and reason of the stop.
   auto checkpoint = [&](DemOutput& out, bool reopen, std::string_view status = nc::status_running) {
     const auto t0 = Clock::now();
+    if (status != nc::status_running) {
+      out.writer->redefine();
+      out.writer->att(nc::att_stop_time, s.time);
+      out.writer->att(nc::att_stop_reason, status == nc::status_interrupted ? nc::stop_interrupted
+                                           : at_rest                        ? nc::stop_at_rest
+                                                                            : nc::stop_end_time);
+    }
     out.writer->commit(status);
     info.wall_time = wall_before + seconds_since(wall0);
     write_state(ckpt_path, c, s, info, "chuteflow DEM checkpoint");
@@ -147,7 +167,7 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
 
   DemOutput out = open_output(dem_path, c, s, o.resume, info.note);
   if (!o.resume && !steps.empty() && steps[0] == 0) {
-    write_record(out, 0, s, c);
+    check_rest(write_record(out, 0, s, c));
     info.record = 1;
     if (c.output.vtk) write_vtk(o.out_dir, 0, s);
   }
@@ -157,13 +177,13 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
   Progress progress(o.log, "dem", s.time, c.output.end_time, "particle-steps/s");
   auto last_checkpoint = Clock::now();
   try {
-    while (s.step < end_step) {
+    while (s.step < end_step && !at_rest) {
       step(s, st.max_speed);
       if (s.walls.cap && s.walls.cap_lift > 1.0) s.walls.cap = false;  // lifted clear away
       const auto rec = static_cast<std::size_t>(info.record);
       if (rec < steps.size() && s.step == steps[rec]) {
         const auto t0 = Clock::now();
-        write_record(out, rec, s, c);
+        check_rest(write_record(out, rec, s, c));
         if (c.output.vtk) write_vtk(o.out_dir, rec, s);
         ++info.record;
         output_wall += seconds_since(t0);
@@ -198,6 +218,7 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
     write_pvd(o.out_dir, times);
   }
   const double simulated = s.time - static_cast<double>(start_step) * s.model.dt;
+  if (at_rest) o.log.info("dem: at rest at t = {:.3f} s (since t = {:.3f} s; output.stop_at_rest)", s.time, hold.since);
   o.log.info(
       "dem: {} particles, {} steps of {:.3g} s in {:.1f} s wall time ({:.1f} s per simulated second, "
       "{:.3g} particle-steps/s), {} neighbour builds, {} spatial sorts, output {:.1f} s ({:.1f} % of the wall "

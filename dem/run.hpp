@@ -13,8 +13,8 @@ namespace cf::dem {
 
 // Runs the case and writes o.out_dir/dem.nc (plus settled.nc and checkpoint.nc next to it).
 // Honours o.resume and o.should_stop() (checkpoint, then return false). Returns true when the
-// run reached output.end_time. Throws InputError for bad input and RunError when the run fails
-// (NaN, runaway particle, I/O), after writing what it can.
+// run reached output.end_time or came to rest (output.stop_at_rest). Throws InputError for bad input and RunError when
+// the run fails (NaN, runaway particle, I/O), after writing what it can.
 bool run(const Case& c, const Settings& s, const RunOptions& o);
 
 // Shared with the LAMMPS engine (dem/lammps/): what a checkpoint depends on; the released state

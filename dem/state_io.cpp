@@ -107,6 +107,8 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   w.att("wall_time", info.wall_time);
   w.att("state_key", info.key);
   w.att("note", info.note);
+  w.att("rest_peak_kinetic_energy", info.rest_peak);
+  w.att("rest_since", info.rest_since);
   w.att("contacts", static_cast<long long>(h.size()));
   w.end_define();
   put_vectors(w, "position", p.position, "m");
@@ -211,6 +213,8 @@ StateInfo read_state(const std::filesystem::path& path, System& s) {
   info.record = static_cast<long>(r.att_double("record"));
   info.wall_time = r.att_double("wall_time");
   info.note = r.att_text("note");
+  if (r.has_att("rest_peak_kinetic_energy")) info.rest_peak = r.att_double("rest_peak_kinetic_energy");
+  if (r.has_att("rest_since")) info.rest_since = r.att_double("rest_since");
   return info;
 }
 

@@ -16,6 +16,9 @@ struct StateInfo {
   long record = 0;       // next output record (checkpoint)
   double wall_time = 0;  // s spent so far
   std::string note;      // e.g. settling statistics
+  // Stop at rest (core/rest.hpp): the peak kinetic energy of the records so far, J, and the
+  // time since which the rest criterion has held (< 0: it does not).
+  double rest_peak = 0.0, rest_since = -1.0;
 };
 
 void write_state(const std::filesystem::path& path, const Case& c, const System& s, const StateInfo& info,

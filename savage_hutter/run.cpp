@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/rest.hpp"
 #include "savage_hutter/output.hpp"
 #include "savage_hutter/phases.hpp"
 #include "savage_hutter/solver.hpp"
@@ -32,7 +33,10 @@ bool run(const Case& c, const Settings& s, const RunOptions& o) {
   const auto times = c.output_times();
   Progress progress(o.log, "sh", 0.0, c.output.end_time, "cell-updates/s");
   write_record(*out, c, S);
-  for (std::size_t i = 1; i < times.size() && !o.should_stop(); ++i) {
+  // Stop at rest (core/rest.hpp): no cell faster than output.rest_speed for rest_hold_time.
+  RestHold hold;
+  bool at_rest = false;
+  for (std::size_t i = 1; i < times.size() && !o.should_stop() && !at_rest; ++i) {
     while (S.t < times[i] && !o.should_stop()) {
       step(S, times[i]);
       if (S.steps % 200 < 2) {
@@ -42,9 +46,17 @@ bool run(const Case& c, const Settings& s, const RunOptions& o) {
     }
     check_finite(S);
     write_record(*out, c, S);
+    if (c.output.stop_at_rest)
+      at_rest = held(hold, max_speed(S.model, S.w) < c.output.rest_speed, S.t, c.output.rest_hold_time);
   }
   progress.finish(S.t, static_cast<double>(S.steps) * cells);
+  out->file.redefine();
+  out->file.att(nc::att_stop_time, S.t);
+  out->file.att(nc::att_stop_reason, o.should_stop() ? nc::stop_interrupted
+                                     : at_rest       ? nc::stop_at_rest
+                                                     : nc::stop_end_time);
   out->file.commit(o.should_stop() ? nc::status_interrupted : nc::status_complete);
+  if (at_rest) o.log.info("sh: at rest at t = {:.4g} s (since t = {:.4g} s; output.stop_at_rest)", S.t, hold.since);
   const double rho = S.model.p.bulk_density;
   o.log.info(
       "sh: t = {:.4g} s after {} steps; on the chute {:.4g} kg, out {:.4g} kg, traces removed {:.2g} kg, mass balance "

@@ -13,6 +13,7 @@
 #include "compare/inputs.hpp"
 #include "compare/run.hpp"
 #include "core/netcdf.hpp"
+#include "core/netcdf_compare.hpp"
 #include "synthetic.hpp"
 #include "tests/support/cli.hpp"
 
@@ -177,8 +178,10 @@ TEST(CompareRun, ShOutputTimesThatDifferAreInterpolatedWithAWarning) {
   EXPECT_NE(cli.out.find("interpolated"), std::string::npos) << cli.out;
   const nc::Reader r(dir / "compare.nc");
   const auto h = read_all(r, "h_sh");
-  EXPECT_NEAR(h[1 * cells + 100], 0.015, 1e-7);  // t = 0.1: 3/4 of 0.01 + 1/4 of 0.03 (float32)
-  EXPECT_NEAR(h[2 * cells + 100], 0.02, 1e-7);
+  // Stored with compare_nc::field_significant_bits: a relative error of at most 2^-(bits + 1).
+  const double rel = std::ldexp(1.0, -compare_nc::field_significant_bits - 1);
+  EXPECT_NEAR(h[1 * cells + 100], 0.015, 0.015 * rel);  // t = 0.1: 3/4 of 0.01 + 1/4 of 0.03
+  EXPECT_NEAR(h[2 * cells + 100], 0.02, 0.02 * rel);
   EXPECT_NEAR(read_all(r, "mass_retained_sh")[1], 0.25, 1e-12);
   if (!std::getenv("CHUTEFLOW_KEEP_TEST_FILES")) fs::remove_all(dir);
 }

@@ -142,6 +142,24 @@ TEST(Times, BracketAndMatch) {
   EXPECT_EQ(snapped.times, (std::vector<double>{0.1, 0.3}));  // compare.nc carries sh.nc's times
 }
 
+// A run that ended at rest (output.stop_at_rest) is held at its last record beyond its end:
+// the DEM at rest at 0.2 s against an SH to 0.4 s gives the SH's times 0.3 and 0.4 with the
+// DEM's last record; the SH at rest at 0.2 s keeps the DEM records to 0.4 s.
+TEST(TimeMatch, ARunAtRestIsHeldAtItsLastRecord) {
+  const std::vector<double> to02{0.0, 0.1, 0.2}, to04{0.0, 0.1, 0.2, 0.3, 0.4};
+  const TimeMatch dem_held = match_times(to02, to04, "dem", "sh", 1e-6, true, false);
+  EXPECT_EQ(dem_held.times, to04);
+  EXPECT_EQ(dem_held.dem_records, (std::vector<std::size_t>{0, 1, 2, 2, 2}));
+  EXPECT_TRUE(dem_held.exact);
+  const TimeMatch sh_held = match_times(to04, to02, "dem", "sh", 1e-6, false, true);
+  EXPECT_EQ(sh_held.times, to04);
+  EXPECT_EQ(sh_held.dem_records, (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_TRUE(sh_held.exact);
+  // Neither at rest: the common range only.
+  EXPECT_EQ(match_times(to02, to04, "dem", "sh").times, to02);
+  EXPECT_EQ(match_times(to04, to02, "dem", "sh").times, to02);
+}
+
 TEST(Runout, NinetyNinthPercentileOfTheParticlesAtRest) {
   // 200 particles at rest at s = 0.01, 0.02, ..., 2.00 m (0.1 kg each), one moving stray at
   // 3 m: nearest rank ceil(0.99 * 200) = 198 -> s = 1.98 m; the farthest (2.00 m) and the

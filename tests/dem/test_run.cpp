@@ -1,5 +1,6 @@
 // Whole runs: restart gives identical snapshots, bad input stops with exit 2 naming the
 // problem, the CLI writes every contract name of dem.nc with units.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -89,6 +90,40 @@ TEST(Run, ResumedRunWithEpsdRollingResistanceRepeatsItExactly) {
   expect_resume_repeats_the_run(
       {"dem.rolling_resistance=epsd", "dem.rolling_friction=0.3", "dem.rolling_damping=0.3", "dem.rolling=free"},
       "epsd");
+}
+
+// Stop at rest (output.stop_at_rest): a sphere dropped 0.1 mm onto the flat run-out comes to
+// rest within milliseconds (restitution 0.75), so the run ends at the first record at which the
+// rest criterion has held for rest_hold_time, long before end_time, with that record its last
+// and the stop time and reason in dem.nc; with stop_at_rest = false it runs to end_time.
+TEST(Run, ASphereAtRestEndsTheRunAfterTheHoldTime) {
+  const fs::path d = temp_dir("rest");
+  const app::FullCase fc = app::load_case("", {});
+  const Chute chute = fc.base.chute_geometry();
+  const Vec3 x = chute.to_lab({chute.length() - 0.05, 0.0, 0.0025 + 1e-4});
+  std::ofstream(d / "p.csv") << "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n"
+                             << fmt::format("{},{},{},0,0,0,0,0,0,0.005\n", x[0], x[1], x[2]);
+  auto with = [&](const std::string& stop) {
+    return std::vector<std::string>{"release.kind=particles",     "release.particles_file=" + (d / "p.csv").string(),
+                                    "output.interval=0.01",       "output.end_time=1.0",
+                                    "output.rest_hold_time=0.05", "output.stop_at_rest=" + stop};
+  };
+  run_case(with("true"), d / "rest", false);
+  const nc::Reader r(d / "rest" / "dem.nc");
+  const std::vector<double> t = r.get_double("time");
+  EXPECT_EQ(r.att_text("stop_reason"), "at_rest");
+  EXPECT_EQ(r.att_text("status"), "complete");
+  EXPECT_NEAR(r.att_double("stop_time"), t.back(), 1e-12);
+  // Records every 0.01 s: at rest within the first one or two, then 0.05 s of hold.
+  EXPECT_GE(t.back(), 0.05 - 1e-9);
+  EXPECT_LE(t.back(), 0.1);
+  const auto u = r.get_float("u", {t.size() - 1, 0}, {1, 1}), w = r.get_float("w", {t.size() - 1, 0}, {1, 1});
+  EXPECT_LT(std::hypot(u[0], w[0]), 0.02);
+  run_case(with("false"), d / "full", false);
+  const nc::Reader f(d / "full" / "dem.nc");
+  EXPECT_EQ(f.att_text("stop_reason"), "end_time");
+  EXPECT_NEAR(f.get_double("time").back(), 1.0, 1e-4);
+  fs::remove_all(d);
 }
 
 std::string input_error(const std::vector<std::string>& overrides) {
