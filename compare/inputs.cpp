@@ -61,7 +61,8 @@ void check_same_geometry(const Case& a, const Case& b, const std::string& an, co
 }
 
 // What both inputs share: the open file with its contract variables, the stored case, and the
-// series time (not empty, increasing), mass_retained and front_s.
+// series time (not empty, increasing), mass_retained and front_s, and whether the run ended at
+// rest (stop_reason).
 template <class Input>
 Input open_input(const std::filesystem::path& path, const std::vector<std::string>& overrides,
                  std::span<const nc::Var* const> required, std::string_view what,

@@ -83,19 +83,22 @@ Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path))
   check(nc_create(temp_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_), "create");
 }
 
-Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)), in_place_(true) {
+Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)) {
   if (!std::filesystem::exists(final_)) throw InputError(fmt::format("{}: no such file to continue", final_.string()));
-  temp_ = final_;
+  temp_ = temporary_name(final_);
+  std::filesystem::copy_file(final_, temp_, std::filesystem::copy_options::overwrite_existing);
   small_chunk_cache();
-  const int status = nc_open(final_.c_str(), NC_WRITE, &ncid_);
-  if (status != NC_NOERR)
+  const int status = nc_open(temp_.c_str(), NC_WRITE, &ncid_);
+  if (status != NC_NOERR) {
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
     throw InputError(fmt::format("{}: cannot continue the file: {}", final_.string(), nc_strerror(status)));
+  }
 }
 
 Writer::~Writer() {
   if (committed_) return;
   if (ncid_ >= 0 && nc_close(ncid_) != NC_NOERR) close_failed_ = true;
-  if (in_place_) return;  // what it held before stays
   std::error_code ec;
   std::filesystem::remove(temp_, ec);
 }
@@ -253,15 +256,14 @@ void Writer::commit(std::string_view status) {
   if (closed != NC_NOERR) {
     close_failed_ = true;
     std::error_code ec;
-    if (!in_place_) std::filesystem::remove(temp_, ec);
+    std::filesystem::remove(temp_, ec);
     committed_ = true;  // nothing left to clean up
     throw RunError(
         fmt::format("{}: netCDF close failed (is the disk full?): {}", final_.string(), nc_strerror(closed)));
   }
-  committed_ = true;
-  if (in_place_) return;
   std::error_code ec;
   std::filesystem::rename(temp_, final_, ec);
+  committed_ = true;
   if (ec) {
     std::filesystem::remove(temp_, ec);
     throw RunError(fmt::format("{}: cannot rename the finished file into place: {}", final_.string(), ec.message()));

@@ -2,8 +2,7 @@
 // A thin RAII layer over the netCDF-C API (netcdf-cxx4 is unmaintained). A Writer creates a
 // netCDF-4 file under a temporary name in the target directory and renames it to its final
 // name only on commit(); a Writer destroyed without commit removes the temporary, so no
-// output is ever left half-written under its final name (except one continued in place with
-// Append, whose status attribute says `running` meanwhile). Errors carry the file name.
+// output is ever left half-written under its final name. Errors carry the file name.
 #include <netcdf.h>
 
 #include <array>
@@ -83,11 +82,8 @@ struct Append {};
 class Writer {
  public:
   explicit Writer(std::filesystem::path final_path);
-  // Continue the existing file final_path (a checkpointed or resumed run) in place, without a
-  // copy: it is opened for writing under its final name, and commit() sets the status and
-  // closes it. Only a file that says so in its status (`running`) should be continued: a
-  // process killed while it writes may leave it unreadable (its records up to the last commit
-  // are in the DEM checkpoint's count; docs/dem.md).
+  // Continue the existing file final_path (e.g. a resumed run): it is copied to the temporary
+  // name and opened there for writing; commit() replaces it.
   Writer(std::filesystem::path final_path, Append);
   ~Writer();
   Writer(const Writer&) = delete;
@@ -132,7 +128,6 @@ class Writer {
   std::filesystem::path final_, temp_;
   int ncid_ = -1;
   bool committed_ = false;
-  bool in_place_ = false;  // Append: no temporary
 };
 
 // Read access; every failure is an InputError naming the file and the variable.

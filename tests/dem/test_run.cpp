@@ -94,7 +94,7 @@ TEST(Run, ResumedRunWithEpsdRollingResistanceRepeatsItExactly) {
 // rest criterion has held for rest_hold_time, long before end_time, with that record its last
 // and the stop time and reason in dem.nc; with stop_at_rest = false it runs to end_time.
 TEST(Run, ASphereAtRestEndsTheRunAfterTheHoldTime) {
-  const fs::path d = temp_dir("rest");
+  const fs::path d = fresh_dir("rest");
   const app::FullCase fc = app::load_case("", {});
   const Chute chute = fc.base.chute_geometry();
   const Vec3 x = chute.to_lab({chute.length() - 0.05, 0.0, 0.0025 + 1e-4});
