@@ -61,7 +61,8 @@ void check_same_geometry(const Case& a, const Case& b, const std::string& an, co
 }
 
 // What both inputs share: the open file with its contract variables, the stored case, and the
-// series time (not empty, increasing), mass_retained and front_s.
+// series time (not empty, increasing), mass_retained and front_s, and whether the run ended at
+// rest (stop_reason).
 template <class Input>
 Input open_input(const std::filesystem::path& path, const std::vector<std::string>& overrides,
                  std::span<const nc::Var* const> required, std::string_view what,
@@ -75,6 +76,7 @@ Input open_input(const std::filesystem::path& path, const std::vector<std::strin
   in.time = f.get_double(time->name);
   in.mass_retained = f.get_double(retained->name);
   in.front_s = f.get_double(front->name);
+  in.at_rest = f.att_text(nc::att_stop_reason) == nc::stop_at_rest;
   if (in.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
   if (!std::is_sorted(in.time.begin(), in.time.end()))
     throw InputError(fmt::format("{}: time is not increasing", path.string()));
@@ -202,16 +204,26 @@ double record_time_tolerance(const std::filesystem::path& dem_nc) {
 }
 
 TimeMatch match_times(std::span<const double> dem, std::span<const double> sh, const std::string& dem_name,
-                      const std::string& sh_name, double tol) {
+                      const std::string& sh_name, double tol, bool dem_held, bool sh_held) {
   TimeMatch m;
   for (std::size_t k = 0; k < dem.size(); ++k) {
-    if (dem[k] < sh.front() - tol || dem[k] > sh.back() + tol) continue;
+    if (dem[k] < sh.front() - tol || (dem[k] > sh.back() + tol && !sh_held)) continue;
     m.dem_records.push_back(k);
+    if (dem[k] > sh.back() + tol) {  // the SH held at its last record
+      m.times.push_back(dem[k]);
+      continue;
+    }
     const auto it = std::lower_bound(sh.begin(), sh.end(), dem[k] - tol);
     const bool matched = it != sh.end() && std::abs(*it - dem[k]) <= tol;
     m.times.push_back(matched ? *it : dem[k]);
     if (!matched) m.exact = false;
   }
+  if (dem_held && !m.dem_records.empty())
+    for (const double t : sh)
+      if (t > dem.back() + tol) {  // the DEM held at its last record
+        m.dem_records.push_back(dem.size() - 1);
+        m.times.push_back(t);
+      }
   if (m.dem_records.empty())
     throw InputError(fmt::format("the time ranges do not overlap: {} has t in [{}, {}] s, {} has t in [{}, {}] s",
                                  dem_name, dem.front(), dem.back(), sh_name, sh.front(), sh.back()));

@@ -149,6 +149,8 @@ int Writer::var(const VarSpec& spec) {
     }
     check(nc_def_var_chunking(ncid_, varid, NC_CHUNKED, chunks.data()), "chunk " + spec.name);
     if (spec.deflate) check(nc_def_var_deflate(ncid_, varid, 1, 1, 1), "deflate " + spec.name);
+    if (spec.significant_bits > 0 && (spec.type == NC_FLOAT || spec.type == NC_DOUBLE))
+      check(nc_def_var_quantize(ncid_, varid, NC_QUANTIZE_BITROUND, spec.significant_bits), "quantize " + spec.name);
   }
   if (spec.fill) {
     if (spec.type == NC_FLOAT) {
@@ -235,6 +237,11 @@ int Writer::id(std::string_view var_name) const {
 }
 
 void Writer::sync() { check(nc_sync(ncid_), "sync"); }
+
+void Writer::redefine() {
+  const int redef = nc_redef(ncid_);
+  if (redef != NC_EINDEFINE) check(redef, "define mode");
+}
 
 void Writer::commit(std::string_view status) {
   if (committed_) return;

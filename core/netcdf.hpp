@@ -41,6 +41,9 @@ struct VarSpec {
   std::vector<std::size_t> chunks;  // empty: one record of the unlimited dimension, whole otherwise
   bool deflate = true;
   bool fill = false;  // declare _FillValue (NaN for floats) for masked fields
+  // Floats: keep this many significant bits of the mantissa (netCDF BitRound quantization,
+  // relative error at most 2^-(bits+1)), so that the deflate has less noise to store; 0: all.
+  int significant_bits = 0;
 
   VarSpec() = default;
   VarSpec(std::string name_, nc_type type_, std::vector<std::string> dims_, std::string units_, std::string long_name_,
@@ -65,6 +68,13 @@ inline constexpr std::string_view att_case = "case";
 // (it may be committed at checkpoints), "complete" or "interrupted" once it has stopped.
 inline constexpr std::string_view att_status = "status", status_running = "running", status_complete = "complete",
                                   status_interrupted = "interrupted";
+
+// Global attributes of dem.nc and sh.nc written when the run ends: the time of its last step,
+// s, and why it ended there (output.stop_at_rest, core/rest.hpp): at rest, at
+// output.end_time, or interrupted. compare holds a run that ended at rest at its last record.
+inline constexpr std::string_view att_stop_time = "stop_time", att_stop_reason = "stop_reason",
+                                  stop_at_rest = "at_rest", stop_end_time = "end_time",
+                                  stop_interrupted = "interrupted";
 
 // Tag of the Writer that continues an existing file.
 struct Append {};
@@ -105,6 +115,9 @@ class Writer {
            const signed char* data);
   int id(std::string_view var_name) const;
   void sync();
+  // Back to define mode after end_define (netCDF-4 leaves it at the next put or commit), to set
+  // attributes at the end of a run.
+  void redefine();
   // Set the global attribute `status`, close and rename to the final name. After commit the
   // Writer is inert; a failed close removes the temporary and throws RunError.
   void commit(std::string_view status = status_complete);
