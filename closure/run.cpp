@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <variant>
 
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
@@ -24,7 +25,9 @@ Result analyse(const fs::path& compare_nc) {
   r.L_joint = r.fit.law.L;
   if (r.fit.law.L < min_L_diameters * m.mean_diameter) {
     FitOptions o;
-    o.fixed_beta = sh::read_settings(r.measured.kase).pouliquen_beta;
+    // The case's sh.pouliquen_beta (its default when absent), whatever sh.friction it chose.
+    Case as_pouliquen = read_case_text(m.kase.resolved_text(), m.kase.source, {"sh.friction=\"pouliquen\""});
+    o.fixed_beta = std::get<sh::Pouliquen>(sh::read_settings(as_pouliquen).friction).beta;
     std::vector<Sample> moving;
     for (const Sample& s : m.samples)
       if (s.moving) moving.push_back(s);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <variant>
 
 #include "app/full_case.hpp"
 #include "closure/run.hpp"
@@ -101,9 +102,10 @@ TEST(Closure, RecoversTheFiveParametersOfAKnownLaw) {
   // closure.toml is a case fragment: merged over the default case, the SH settings read it.
   const auto overrides = app::fragment_overrides((dir / "closure.toml").string());
   const app::FullCase fc = app::load_case("", overrides);
-  EXPECT_EQ(fc.sh.friction, sh::Friction::pouliquen);
-  EXPECT_NEAR(fc.sh.pouliquen_beta, truth.beta, 0.02 * truth.beta);
-  EXPECT_NEAR(fc.sh.pouliquen_L, truth.L, 0.02 * truth.L);
+  ASSERT_TRUE(std::holds_alternative<sh::Pouliquen>(fc.sh.friction));
+  const auto& law = std::get<sh::Pouliquen>(fc.sh.friction);
+  EXPECT_NEAR(law.beta, truth.beta, 0.02 * truth.beta);
+  EXPECT_NEAR(law.L, truth.L, 0.02 * truth.L);
   EXPECT_TRUE(fs::is_regular_file(dir / "closure.nc"));
   const auto check = test::run_cli("check --with " + (dir / "closure.toml").string());
   EXPECT_EQ(check.code, 0) << check.out;
