@@ -28,6 +28,7 @@ bool close_failed_ = false;
 }  // namespace
 
 bool close_failed() { return close_failed_; }
+void note_close_failed() { close_failed_ = true; }
 
 void exit_now(int code) {
   std::fflush(stdout);
@@ -69,31 +70,16 @@ VarSpec::VarSpec(const Var& v, std::vector<std::size_t> chunks_, bool deflate_, 
     if (!d.empty()) dims.emplace_back(d);
 }
 
-namespace {
 // Every record is written as whole chunks, so a small chunk cache per variable suffices; the
 // library's default (16-64 MB per variable) held 300 MB for the 16 fields of an 18,000-particle
 // dem.nc.
 void small_chunk_cache() { nc_set_chunk_cache(4u << 20, 31, 0.75f); }
-}  // namespace
 
 Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path)) {
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
   temp_ = temporary_name(final_);
   small_chunk_cache();
   check(nc_create(temp_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_), "create");
-}
-
-Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)) {
-  if (!std::filesystem::exists(final_)) throw InputError(fmt::format("{}: no such file to continue", final_.string()));
-  temp_ = temporary_name(final_);
-  std::filesystem::copy_file(final_, temp_, std::filesystem::copy_options::overwrite_existing);
-  small_chunk_cache();
-  const int status = nc_open(temp_.c_str(), NC_WRITE, &ncid_);
-  if (status != NC_NOERR) {
-    std::error_code ec;
-    std::filesystem::remove(temp_, ec);
-    throw InputError(fmt::format("{}: cannot continue the file: {}", final_.string(), nc_strerror(status)));
-  }
 }
 
 Writer::~Writer() {
@@ -114,6 +100,7 @@ void Writer::dim(std::string_view dim_name, std::size_t length) {
   int id = 0;
   const std::string name(dim_name);
   check(nc_def_dim(ncid_, name.c_str(), length == 0 ? NC_UNLIMITED : length, &id), "define dimension " + name);
+  defined_ = true;
 }
 
 int Writer::var(const VarSpec& spec) {
@@ -137,6 +124,7 @@ int Writer::var(const VarSpec& spec) {
   int varid = 0;
   check(nc_def_var(ncid_, spec.name.c_str(), spec.type, static_cast<int>(dimids.size()), dimids.data(), &varid),
         "define variable " + spec.name);
+  defined_ = true;
   if (!dimids.empty()) {
     std::vector<std::size_t> chunks = spec.chunks.empty() ? lengths : spec.chunks;
     // Keep chunks below ~4 MB: cut the slowest fixed dimension.
@@ -170,6 +158,7 @@ int Writer::var(const VarSpec& spec) {
 void Writer::att(std::string_view name, std::string_view text) { att(NC_GLOBAL, name, text); }
 
 void Writer::att(int varid, std::string_view name, std::string_view text) {
+  if (varid != NC_GLOBAL) att_vars_.push_back(varid);
   check(nc_put_att_text(ncid_, varid, std::string(name).c_str(), text.size(), text.data()),
         fmt::format("attribute {}", name));
 }
@@ -177,11 +166,13 @@ void Writer::att(int varid, std::string_view name, std::string_view text) {
 void Writer::att(std::string_view name, double value) { att(NC_GLOBAL, name, value); }
 
 void Writer::att(int varid, std::string_view name, double value) {
+  if (varid != NC_GLOBAL) att_vars_.push_back(varid);
   check(nc_put_att_double(ncid_, varid, std::string(name).c_str(), NC_DOUBLE, 1, &value),
         fmt::format("attribute {}", name));
 }
 
 void Writer::att(int varid, std::string_view name, nc_type type, const std::vector<int>& values) {
+  if (varid != NC_GLOBAL) att_vars_.push_back(varid);
   check(nc_put_att_int(ncid_, varid, std::string(name).c_str(), type, values.size(), values.data()),
         fmt::format("attribute {}", name));
 }
@@ -208,24 +199,40 @@ void Writer::standard_attributes(const Case& c, std::string_view title) {
 
 void Writer::end_define() { check(nc_enddef(ncid_), "end define mode"); }
 
-void Writer::put(int varid, const double* data) { check(nc_put_var_double(ncid_, varid, data), "write"); }
-void Writer::put(int varid, const float* data) { check(nc_put_var_float(ncid_, varid, data), "write"); }
-void Writer::put(int varid, const int* data) { check(nc_put_var_int(ncid_, varid, data), "write"); }
-void Writer::put(int varid, const signed char* data) { check(nc_put_var_schar(ncid_, varid, data), "write"); }
+void Writer::put(int varid, const double* data) {
+  touch(varid, 0);
+  check(nc_put_var_double(ncid_, varid, data), "write");
+}
+void Writer::put(int varid, const float* data) {
+  touch(varid, 0);
+  check(nc_put_var_float(ncid_, varid, data), "write");
+}
+void Writer::put(int varid, const int* data) {
+  touch(varid, 0);
+  check(nc_put_var_int(ncid_, varid, data), "write");
+}
+void Writer::put(int varid, const signed char* data) {
+  touch(varid, 0);
+  check(nc_put_var_schar(ncid_, varid, data), "write");
+}
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const double* data) {
+  touch(varid, start.empty() ? 0 : start[0]);
   check(nc_put_vara_double(ncid_, varid, start.data(), count.data(), data), "write");
 }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const float* data) {
+  touch(varid, start.empty() ? 0 : start[0]);
   check(nc_put_vara_float(ncid_, varid, start.data(), count.data(), data), "write");
 }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const int* data) {
+  touch(varid, start.empty() ? 0 : start[0]);
   check(nc_put_vara_int(ncid_, varid, start.data(), count.data(), data), "write");
 }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const signed char* data) {
+  touch(varid, start.empty() ? 0 : start[0]);
   check(nc_put_vara_schar(ncid_, varid, start.data(), count.data(), data), "write");
 }
 

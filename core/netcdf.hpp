@@ -1,12 +1,14 @@
 #pragma once
 // A thin RAII layer over the netCDF-C API (netcdf-cxx4 is unmaintained). A Writer creates a
 // netCDF-4 file under a temporary name in the target directory and renames it to its final
-// name only on commit(); a Writer destroyed without commit removes the temporary, so no
-// output is ever left half-written under its final name. Errors carry the file name.
+// name only on commit() (or checkpoint(), which then goes on writing); a Writer destroyed
+// without commit removes its temporary, so no output is ever left half-written under its final
+// name. Errors carry the file name.
 #include <netcdf.h>
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -122,13 +124,53 @@ class Writer {
   // Set the global attribute `status`, close and rename to the final name. After commit the
   // Writer is inert; a failed close removes the temporary and throws RunError.
   void commit(std::string_view status = status_complete);
+  // Commit as above and go on writing (a run's checkpoint; core/netcdf_continue.cpp): the
+  // previous committed file, hard-linked aside before the rename instead of being replaced, is
+  // brought up to date from the new one (the records and non-record variables written since,
+  // the attributes that differ) and written from then on, so a checkpoint copies one interval's
+  // records, not the file. The first checkpoint, and any where that file cannot be used (not
+  // the one this Writer committed, held open by a reader, no hard links, dimensions or
+  // variables defined since), copy the new file whole instead. After a failure (RunError) the
+  // final name holds the last file committed and the Writer is inert, as after commit.
+  void checkpoint(std::string_view status = status_running);
+  // What the last checkpoint copied into the file it goes on with: records along the unlimited
+  // dimension, uncompressed bytes of data (or the file size when it copied the file whole).
+  struct Copied {
+    std::size_t records = 0;
+    std::uintmax_t bytes = 0;
+    bool whole_file = false;
+  };
+  const Copied& last_checkpoint() const { return copied_; }
   const std::filesystem::path& path() const { return final_; }
+
+  // The identity of a file on disk: device, inode, size and modification time.
+  struct FileId {
+    std::uintmax_t dev = 0, ino = 0, size = 0;
+    long long mtime_ns = 0;
+    bool valid = false;
+    bool operator==(const FileId&) const = default;
+  };
 
  private:
   void check(int status, std::string_view what) const;
+  // Marks variable varid written from record (along its first dimension) `from` on.
+  void touch(int varid, std::size_t from);
+  bool continue_in(const std::filesystem::path& previous);
+  // The final file copied to a new temporary and opened there; "" or what failed (the Writer
+  // is then inert).
+  std::string copy_and_open();
   std::filesystem::path final_, temp_;
   int ncid_ = -1;
   bool committed_ = false;
+  // The final file as this Writer last committed it (or copied it), whose content the
+  // temporary had at that moment; the first record of each variable written since (npos:
+  // none), the variables with attributes written since, and whether dimensions or variables
+  // were defined since.
+  FileId committed_id_;
+  std::vector<std::size_t> written_from_;
+  std::vector<int> att_vars_;
+  bool defined_ = true;
+  Copied copied_;
 };
 
 // Read access; every failure is an InputError naming the file and the variable.
@@ -171,6 +213,9 @@ std::filesystem::path temporary_name(const std::filesystem::path& path);
 // state that its exit handler cannot release, so the process should leave with _exit
 // (exit_now) after flushing its messages.
 bool close_failed();
+void note_close_failed();  // a writer's close failed
+// Sets the chunk cache of the files opened from then on to a few MB per variable (Writer).
+void small_chunk_cache();
 [[noreturn]] void exit_now(int code);
 
 }  // namespace cf::nc

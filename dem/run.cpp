@@ -138,6 +138,8 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
   const auto wall0 = Clock::now();
   const double wall_before = info.wall_time;
   double output_wall = 0.0;  // records and checkpoints: must not stall the loop
+  long checkpoints = 0;
+  double copied_mb = 0.0;  // into the file the writer goes on with (nc::Writer::last_checkpoint)
   // Stop at rest (core/rest.hpp), checked at each record.
   RestHold hold{info.rest_since};
   bool at_rest = false;
@@ -150,8 +152,9 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
     info.rest_since = hold.since;
   };
   // dem.nc is committed at each checkpoint: "running" until the run has stopped (its status),
-  // then with the time and reason of the stop.
-  auto checkpoint = [&](DemOutput& out, bool reopen, std::string_view status = nc::status_running) {
+  // then with the time and reason of the stop. The writer goes on in the previous dem.nc,
+  // brought up to date (nc::Writer::checkpoint), so a checkpoint copies one interval's records.
+  auto checkpoint = [&](DemOutput& out, bool go_on, std::string_view status = nc::status_running) {
     const auto t0 = Clock::now();
     if (status != nc::status_running) {
       out.writer->redefine();
@@ -160,10 +163,15 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
                                            : at_rest                        ? nc::stop_at_rest
                                                                             : nc::stop_end_time);
     }
-    out.writer->commit(status);
+    if (go_on) {
+      out.writer->checkpoint(status);
+      copied_mb += static_cast<double>(out.writer->last_checkpoint().bytes) / 1e6;
+    } else {
+      out.writer->commit(status);
+    }
+    ++checkpoints;
     info.wall_time = wall_before + seconds_since(wall0);
     write_state(ckpt_path, c, s, info, "chuteflow DEM checkpoint");
-    if (reopen) out = open_output(dem_path, c, s, true, info.note);
     output_wall += seconds_since(t0);
   };
 
@@ -228,10 +236,10 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
   o.log.info(
       "dem: {} particles, {} steps of {:.3g} s in {:.1f} s wall time ({:.1f} s per simulated second, "
       "{:.3g} particle-steps/s), {} neighbour builds, {} spatial sorts, output {:.1f} s ({:.1f} % of the wall "
-      "time), {} removed at the chute end ({:.3f} kg)",
+      "time; {} checkpoints, {:.1f} MB of dem.nc copied), {} removed at the chute end ({:.3f} kg)",
       s.p.size(), s.step - start_step, s.model.dt, wall, simulated > 0 ? wall / simulated : 0.0,
       wall > 0 ? static_cast<double>(s.step - start_step) * n / wall : 0.0, s.nl.builds, s.nl.sorts, output_wall,
-      wall > 0 ? 100.0 * output_wall / wall : 0.0, s.removed, s.removed_mass);
+      wall > 0 ? 100.0 * output_wall / wall : 0.0, checkpoints, copied_mb, s.removed, s.removed_mass);
   return true;
 }
 

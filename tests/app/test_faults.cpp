@@ -348,12 +348,26 @@ TEST(Faults, FilesSayWhetherTheyAreComplete) {
   fs::remove_all(d);
 }
 
-// Item 11: a DEM stopped by SIGTERM leaves dem.nc "interrupted".
+// Item 11: a DEM stopped by SIGTERM leaves dem.nc "interrupted". With a checkpoint every
+// 20 ms, dem.nc is read between them, and held open by a reader across several (the writer then
+// leaves that file alone and goes on without error); no temporary is left.
 TEST(Faults, AStoppedDemSaysInterrupted) {
   const fs::path d = fresh_dir("sigterm");
-  const pid_t dem = start({"dem", "--out", d.string(), "--set", "output.end_time=30", "--set", "release.particles=20"},
+  const pid_t dem = start({"dem", "--out", d.string(), "--set", "output.end_time=30", "--set", "release.particles=20",
+                           "--set", "output.checkpoint_interval=0.02", "--set", "output.stop_at_rest=false"},
                           d / "dem.out");
   ASSERT_TRUE(wait_for([&] { return fs::exists(d / "dem.nc") || gone(dem); }, 120)) << read_text(d / "dem.out");
+  EXPECT_EQ(global_text(d / "dem.nc", "status"), "running");
+  {
+    const cf::nc::Reader held(d / "dem.nc");
+    const std::size_t records = held.dim("time");
+    const std::vector<double> t = held.get_double("time");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_FALSE(gone(dem)) << read_text(d / "dem.out");
+    EXPECT_EQ(held.dim("time"), records);
+    EXPECT_EQ(held.get_double("time"), t);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(global_text(d / "dem.nc", "status"), "running");
   ::kill(dem, SIGTERM);
   int status = 0;
@@ -361,5 +375,6 @@ TEST(Faults, AStoppedDemSaysInterrupted) {
   ASSERT_TRUE(WIFEXITED(status)) << read_text(d / "dem.out");
   EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(d / "dem.out");
   EXPECT_EQ(global_text(d / "dem.nc", "status"), "interrupted");
+  EXPECT_TRUE(temporaries(d).empty());
   fs::remove_all(d);
 }

@@ -89,6 +89,32 @@ TEST(Run, ResumedRunWithEpsdRollingResistanceRepeatsItExactly) {
       "epsd");
 }
 
+// Checkpoints every few milliseconds of wall time (nc::Writer::checkpoint goes on in the
+// previous dem.nc each time): the dem.nc of a run checkpointed only at its start and end, and
+// resumed from the last one, the dem.nc of the uninterrupted run; no temporary left behind.
+TEST(Run, FrequentCheckpointsGiveTheSameDemNcAndResumeFromTheLast) {
+  const fs::path a = fresh_dir("ckpt_rare"), b = fresh_dir("ckpt_often");
+  auto often = [](double end_time) {
+    std::vector<std::string> o = small(end_time);
+    o.push_back("output.checkpoint_interval=0.002");
+    return o;
+  };
+  run_case(small(0.03), a, false);
+  fs::copy_file(a / "settled.nc", b / "settled.nc");
+  run_case(often(0.03), b, false);
+  // The case text holds the checkpoint interval; history the time of writing.
+  EXPECT_EQ(cf::test::first_difference(a / "dem.nc", b / "dem.nc", {"history", "case"}), "");
+  run_case(small(0.06), a, false);
+  run_case(often(0.06), b, true);
+  // A resumed file has had its status and stop attributes rewritten: the same attributes, in
+  // another order.
+  EXPECT_EQ(cf::test::first_difference(a / "dem.nc", b / "dem.nc", {"history", "case"}, false), "");
+  for (const auto& e : fs::directory_iterator(b))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 // Stop at rest (output.stop_at_rest): a sphere dropped 0.1 mm onto the flat run-out comes to
 // rest within milliseconds (restitution 0.75), so the run ends at the first record at which the
 // rest criterion has held for rest_hold_time, long before end_time, with that record its last
