@@ -63,7 +63,7 @@ Model make_model(const Case& c, const Settings& s) {
   m.rolling_resistance = s.rolling_resistance;
   m.local_damping = s.local_damping;
   m.dt = automatic_time_step(c.material, s);
-  m.sleep = make_sleep(c, m.dt);
+  m.sleep = make_sleep(c, m.dt, contact_time(c.material, s));
   return m;
 }
 
@@ -71,11 +71,13 @@ Model make_model(const Case& c, const Settings& s) {
 // crept less than 20 um over its hold), |F| / m below g / 20, held for 0.1 s (160 contact times
 // of the default case; Box2D holds 0.5 s at 1 cm/s for bodies of metres). Laxer thresholds
 // (rest_speed / 20, g / 10, 0.05 s) moved the retained mass of a 3,000-particle run by 0.8
-// points (docs/performance.md, "Sleeping").
-Sleep make_sleep(const Case& c, double dt) {
-  constexpr double speed_fraction = 0.01, acceleration_fraction = 0.05, hold_time = 0.1;
+// points (docs/physics.md §2 "Sleeping"). The sleepers' forces are audited four times per
+// contact time t_c, so that load arriving on a sleeping region reaches it within t_c / 4.
+Sleep make_sleep(const Case& c, double dt, double contact_time) {
+  constexpr double speed_fraction = 0.01, acceleration_fraction = 0.05, hold_time = 0.1, audits_per_contact = 4.0;
   return {false, speed_fraction * c.output.rest_speed, acceleration_fraction * cf::gravity,
-          std::lround(std::ceil(hold_time / dt))};
+          std::lround(std::ceil(hold_time / dt)),
+          std::max(1L, std::lround(std::floor(contact_time / (audits_per_contact * dt))))};
 }
 
 Walls make_walls(const Chute& chute, const Case& c) {

@@ -16,7 +16,7 @@ namespace cf::dem {
 Model make_model(const Case& c, const Settings& s);
 // The thresholds of sleeping (docs/physics.md §2 "Sleeping"), switched off: the flow switches it
 // on with dem.sleep (the settling never sleeps).
-Sleep make_sleep(const Case& c, double dt);
+Sleep make_sleep(const Case& c, double dt, double contact_time);
 // The walls of the flowing phase at t = 0: surface, side walls, dam; the cap if it lifts.
 Walls make_walls(const Chute& chute, const Case& c);
 

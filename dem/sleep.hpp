@@ -16,12 +16,31 @@ inline void rouse(Particles& p, std::size_t a) {
   if (p.asleep[a] != state_awake) std::atomic_ref<unsigned char>(p.wake[a]).store(1, std::memory_order_relaxed);
 }
 
-// Whether every partner in row i sleeps (then a sleeper's row has nothing to evaluate).
-inline bool quiet_row(const Particles& p, const NeighbourList& nl, std::size_t i) {
+// Audits (docs/physics.md §2 "Sleeping"): an awake partner touched sleeper a, so its load may
+// have changed (any thread may set it).
+inline void mark_loaded(Particles& p, std::size_t a) {
+  std::atomic_ref<signed char> bits(p.loaded[a]);
+  if (!(bits.load(std::memory_order_relaxed) & 1)) bits.fetch_or(1, std::memory_order_relaxed);
+}
+// Whether sleeper a is audited at this step: touched by an awake partner since the last audit.
+inline bool stale(const Particles& p, std::size_t a) {
+  return std::atomic_ref<const signed char>(p.loaded[a]).load(std::memory_order_relaxed) & 2;
+}
+// At the start of an audit step (the drift): who is audited now, and from now on who is next.
+inline void start_audit(Particles& p, std::size_t a) {
+  p.loaded[a] = p.asleep[a] != state_awake && (p.loaded[a] & 1) ? 2 : 0;
+}
+
+// Whether every partner in row i sleeps, and at an audit none of them is audited (then a
+// sleeper's row has nothing to evaluate).
+inline bool quiet_row(const Particles& p, const NeighbourList& nl, std::size_t i, bool audit) {
   const signed char* asleep = p.asleep.data();
   const int* index = nl.index.data();
   bool awake = false;
   for (int k = nl.start[i], end = nl.start[i + 1]; k < end; ++k) awake |= asleep[index[k]] == state_awake;
+  if (audit)
+    for (int k = nl.start[i], end = nl.start[i + 1]; k < end && !awake; ++k)
+      awake = stale(p, static_cast<std::size_t>(index[k]));
   return !awake;
 }
 
@@ -46,6 +65,15 @@ inline void wake_test(Particles& p, std::size_t j, double stir, const Sleep& sle
     p.calm[j] = 0;
   }
   p.wake[j] = 0;
+}
+
+// docs/physics.md §2 "Sleeping": at an audit, sleeper j's forces have just been evaluated in
+// full; it wakes if |F| / m has grown to the sleep acceleration (load arrived on it) or the
+// usual wake test says so.
+inline void audit_test(Particles& p, std::size_t j, double stir, const Sleep& sleep) {
+  const double a = p.inv_mass[j];
+  if (a * a * dot(p.force[j], p.force[j]) >= sleep.acceleration * sleep.acceleration) p.wake[j] = 1;
+  wake_test(p, j, stir, sleep);
 }
 
 // After j's final kick: the test holds while j touches something (but not the moving cap), it

@@ -79,6 +79,7 @@ std::vector<int> sort_particles(System& s, double cell_size) {
   permute(p.active, order, 1, sc);
   permute(p.asleep, order, 1, sc);
   permute(p.calm, order, 1, si);
+  permute(p.loaded, order, 1, sc);
   permute(p.wall_partner, order, max_wall_contacts, si);
   permute(p.wall_spring, order, max_wall_contacts, sv);
   permute(p.wall_rolling, order, max_wall_contacts, sv);

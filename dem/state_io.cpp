@@ -87,6 +87,7 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   scal("wall_slots_used", NC_INT, "1", "wall contact history slots in use");
   scal("asleep", NC_INT, "1", "1 while asleep (dem.sleep), 2 fell asleep at the last step");
   scal("calm_steps", NC_INT, "1", "steps the sleep test has held in a row");
+  scal("sleep_loaded", NC_INT, "1", "bit 0: an awake partner touched the sleeper since the last audit");
   w.var(nc::VarSpec{"wall_partner", NC_INT, {"particle", "wall_slot"}, "1", "wall id of the contact"});
   w.var(nc::VarSpec{"wall_spring", NC_DOUBLE, {"particle", "wall_slot", "xyz"}, "m", "tangential spring"});
   w.var(nc::VarSpec{"wall_rolling",
@@ -132,6 +133,8 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   const std::vector<int> asleep(p.asleep.begin(), p.asleep.end());
   w.put(w.id("asleep"), asleep.data());
   w.put(w.id("calm_steps"), p.calm.data());
+  const std::vector<int> loaded(p.loaded.begin(), p.loaded.end());
+  w.put(w.id("sleep_loaded"), loaded.data());
   w.put(w.id("wall_partner"), p.wall_partner.data());
   w.put(w.id("wall_spring"), flat(p.wall_spring));
   w.put(w.id("wall_rolling"), flat(p.wall_rolling));
@@ -183,6 +186,7 @@ StateInfo read_state(const std::filesystem::path& path, System& s) {
     for (signed char& a : p.asleep)
       if (a != state_awake) a = state_falling_asleep;
     p.calm = get_as<int>(r, "calm_steps", n);
+    if (r.has_var("sleep_loaded")) p.loaded = get_as<signed char>(r, "sleep_loaded", n);
   }
   p.wall_partner = get_as<int>(r, "wall_partner", n * max_wall_contacts);
   p.wall_spring = get_vectors(r, "wall_spring", n * max_wall_contacts);

@@ -34,9 +34,11 @@ constexpr int prefetch_ahead = 32;
 // With `Sleep` (dem.sleep): a pair of two sleepers is not evaluated; a sleeper's row evaluates
 // its pairs with awake partners for their sake, its own sums, walls and motion staying as they
 // were when it fell asleep; no share goes to a sleeping partner; each side's stir takes the
-// largest motion of its partners.
+// largest motion of its partners; a sleeper touching an awake partner is marked loaded. At an `audit`
+// the rows of the audited sleepers are evaluated in full (at rest: their springs do not change),
+// and the pairs with an audited sleeper in every row, which then takes its share.
 template <class Law, class Rolling, bool Load, bool prefetch, bool Sleep>
-bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
+bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
   Particles& p = s.p;
   NeighbourList& nl = s.nl;
   const Model& m = s.model;
@@ -67,7 +69,8 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
   int contacts = p.contacts[i];
   double load = p.rolling_load[i];
   const signed char* asleep = p.asleep.data();
-  const bool dozing = Sleep && asleep[i] != state_awake;
+  const bool i_sleeps = Sleep && asleep[i] != state_awake;
+  const bool dozing = i_sleeps && !(audit && stale(p, i));  // its own sums stay frozen
   double stir = Sleep ? p.stir[i] : 0.0;
   V3 no_history{};
   constexpr int block = 64;
@@ -83,7 +86,8 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
         if (touching[k + prefetch_ahead]) __builtin_prefetch(&star[ahead]);
       }
       if constexpr (Sleep)
-        if (dozing && asleep[index[k]] != state_awake) continue;  // two sleepers: frozen
+        if (dozing && asleep[index[k]] != state_awake && !(audit && stale(p, static_cast<std::size_t>(index[k]))))
+          continue;  // two sleepers, neither audited: frozen
       const SphereXR c = sphere[index[k]];
       const V3 d = xi - c.x;
       const double reach = ri + c.r;
@@ -126,8 +130,10 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end) {
         g.first_step_fraction = first_step_fraction(g, m.dt);
       }
       const ContactForce cf = contact<Law, Rolling>(g, m.particle, nl.spring[k], roll, m.dt);
+      if constexpr (Sleep)
+        if (i_sleeps != (asleep[j] != state_awake)) mark_loaded(p, i_sleeps ? i : j);
       if (j < tile_end) {  // j's share now
-        if (!Sleep || asleep[j] == state_awake)
+        if (!Sleep || asleep[j] == state_awake || (audit && stale(p, j)))
           add_partner_share<Rolling, Load>({p.force[j], p.torque[j], p.contacts[j], p.rolling_load[j]}, c.r, ri, n,
                                            cf.force, cf.torque);
         if constexpr (Sleep) p.stir[j] = std::max(p.stir[j], star[i].motion);
@@ -202,16 +208,18 @@ void final_kick(Particles& p, std::size_t i, const SpinParams& m, const typename
 // j's contact point; then the local damping of the total; then, within a step, j's final kick.
 // With `Sleep`: a sleeper only takes the wake test; an awake particle, after its kick, the
 // sleep test.
+// At an `audit` a sleeper's sums are completed too, and it wakes if they have grown too large.
 template <class Rolling, class Spin, bool Sleep>
-void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const typename Spin::Prepared* kick) {
+void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const typename Spin::Prepared* kick,
+                    bool audit) {
   Particles& p = s.p;
   const NeighbourList& nl = s.nl;
   if (!p.active[j]) return;
-  if constexpr (Sleep)
-    if (p.asleep[j] != state_awake) {
-      wake_test(p, j, reverse_stir(p, nl, j), s.model.sleep);
-      return;
-    }
+  const bool dozing = Sleep && p.asleep[j] != state_awake;
+  if (dozing && !(audit && stale(p, j))) {
+    wake_test(p, j, reverse_stir(p, nl, j), s.model.sleep);
+    return;
+  }
   const int first = nl.reverse_start[j], last = nl.reverse_start[j + 1];
   const double alpha = s.model.local_damping;
   if (first < last || alpha > 0.0) {  // else the sums of the rows stand as they are
@@ -238,19 +246,24 @@ void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const type
     p.contacts[j] = contacts;
     p.rolling_load[j] = load;
   }
+  if (dozing) {
+    audit_test(p, j, reverse_stir(p, nl, j), s.model.sleep);
+    return;
+  }
   if (kick) final_kick<Spin>(p, j, spin, *kick);
   if constexpr (Sleep)
     if (kick) sleep_test(p, j, reverse_stir(p, nl, j), s.model.sleep, s.walls.cap && s.walls.cap_speed != 0.0);
 }
 
-// The rows of one tile [first, end), from zero (a sleeper's sums stay as they are).
+// The rows of one tile [first, end), from zero (a sleeper's sums stay as they are, but at an
+// audit).
 template <class Law, class Rolling, bool Load, bool prefetch, bool Sleep>
-bool tile_forces(System& s, std::size_t first, std::size_t end) {
+bool tile_forces(System& s, std::size_t first, std::size_t end, bool audit) {
   Particles& p = s.p;
   for (std::size_t i = first; i < end; ++i) {
     if constexpr (Sleep) {
       p.stir[i] = 0.0;
-      if (p.asleep[i] != state_awake) continue;
+      if (p.asleep[i] != state_awake && !(audit && stale(p, i))) continue;
     }
     p.force[i] = p.torque[i] = V3{};
     p.contacts[i] = 0;
@@ -259,8 +272,9 @@ bool tile_forces(System& s, std::size_t first, std::size_t end) {
   bool ok = true;
   for (std::size_t i = first; i < end; ++i) {
     if constexpr (Sleep)
-      if (p.asleep[i] != state_awake && quiet_row(p, s.nl, i)) continue;  // most sleepers: nothing to do
-    ok &= row_forces<Law, Rolling, Load, prefetch, Sleep>(s, i, end);
+      if (p.asleep[i] != state_awake && !(audit && stale(p, i)) && quiet_row(p, s.nl, i, audit))
+        continue;  // most sleepers: nothing to do
+    ok &= row_forces<Law, Rolling, Load, prefetch, Sleep>(s, i, end, audit);
   }
   return ok;
 }
@@ -268,7 +282,7 @@ bool tile_forces(System& s, std::size_t first, std::size_t end) {
 // Pass B (rows, each thread its own tiles) and pass C (reverse rows, and the final kick if
 // `kick`), then the threads' share of the tiles is rebalanced.
 template <class Law, class Rolling, class Spin, bool Sleep>
-void evaluate_forces(System& s, bool kick) {
+void evaluate_forces(System& s, bool kick, bool audit) {
   const std::size_t n = s.p.size();
   const TilePlan plan = plan_tiles(s.nl, n);
   const std::size_t tile = plan.tile;
@@ -284,14 +298,14 @@ void evaluate_forces(System& s, bool kick) {
     for (std::size_t b = own.first; b < own.end; ++b) {
       const std::size_t first = b * tile, end = std::min(n, first + tile);
       constexpr bool load = Spin::uses_rolling_load;
-      const bool ok = prefetch ? tile_forces<Law, Rolling, load, true, Sleep>(s, first, end)
-                               : tile_forces<Law, Rolling, load, false, Sleep>(s, first, end);
+      const bool ok = prefetch ? tile_forces<Law, Rolling, load, true, Sleep>(s, first, end, audit)
+                               : tile_forces<Law, Rolling, load, false, Sleep>(s, first, end, audit);
       if (!ok) overflow = true;
     }
     const double t1 = omp_get_wtime();
 #pragma omp barrier
     const double t2 = omp_get_wtime();
-    for_owned_particles(plan, [&](std::size_t j) { reverse_forces<Rolling, Spin, Sleep>(s, j, spin, after); });
+    for_owned_particles(plan, [&](std::size_t j) { reverse_forces<Rolling, Spin, Sleep>(s, j, spin, after, audit); });
     if (s.nl.share.busy.size() == static_cast<std::size_t>(omp_get_num_threads()))
       s.nl.share.busy[static_cast<std::size_t>(omp_get_thread_num())] = (t1 - t0) + (omp_get_wtime() - t2);
   }
@@ -303,7 +317,7 @@ void evaluate_forces(System& s, bool kick) {
 
 // The passes compiled for the case's contact law, rolling resistance and spin model, chosen
 // here once per evaluation.
-void evaluate_forces(System& s, bool kick) {
+void evaluate_forces(System& s, bool kick, bool audit = false) {
   const Model& m = s.model;
   ContactLaws::visit(m.law, [&](auto law) {
     RollingResistances::visit(m.rolling_resistance, [&](auto rolling) {
@@ -311,7 +325,7 @@ void evaluate_forces(System& s, bool kick) {
         using L = decltype(law);
         using R = decltype(rolling);
         using S = decltype(spin);
-        m.sleep.on ? evaluate_forces<L, R, S, true>(s, kick) : evaluate_forces<L, R, S, false>(s, kick);
+        m.sleep.on ? evaluate_forces<L, R, S, true>(s, kick, audit) : evaluate_forces<L, R, S, false>(s, kick, false);
       });
     });
   });
@@ -324,9 +338,9 @@ struct Drift {
   bool moved;
 };
 // With `Sleep` a sleeper is skipped (its StarMotion frozen at rest the first time) and the
-// motion is stored for the sleep test.
+// motion is stored for the sleep test; at an `audit`, the sleepers audited are set.
 template <bool Sleep>
-Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
+Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt, bool audit) {
   const double h = 0.5 * dt;
   const std::size_t n = p.size();
   nl.sphere.resize(n);
@@ -338,6 +352,7 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt) {
 #pragma omp parallel num_threads(plan.threads) reduction(max : vmax2) reduction(|| : bad, moved)
   for_owned_particles(plan, [&](std::size_t i) {
     if (!p.active[i]) return;
+    if (Sleep && audit) start_audit(p, i);
     if (Sleep && p.asleep[i] != state_awake) {
       if (p.asleep[i] == state_falling_asleep) {
         p.star[i] = {V3{}, V3{}, p.mass[i], 0.0};
@@ -441,7 +456,10 @@ double max_radius(const Particles& p) {
 
 void step(System& s, double max_speed) {
   const double dt = s.model.dt;
-  const Drift drift = s.model.sleep.on ? kick_drift_star<true>(s.p, s.nl, dt) : kick_drift_star<false>(s.p, s.nl, dt);
+  const long audits = s.model.sleep.audit;
+  const bool audit = s.model.sleep.on && audits > 0 && s.step % audits == 0;  // docs/physics.md §2 "Sleeping"
+  const Drift drift =
+      s.model.sleep.on ? kick_drift_star<true>(s.p, s.nl, dt, audit) : kick_drift_star<false>(s.p, s.nl, dt, false);
   const double v2 = drift.vmax2;
   s.time = static_cast<double>(s.step + 1) * dt;
   if (!(v2 <= max_speed * max_speed))
@@ -460,33 +478,8 @@ void step(System& s, double max_speed) {
     rebuild = true;
   }
   if (rebuild) build_neighbours(s);
-  evaluate_forces(s, true);
+  evaluate_forces(s, true, audit);
   ++s.step;
-}
-
-Energy energy(const System& s) {
-  return ContactLaws::visit(s.model.law, [&](auto law) {
-    using Law = decltype(law);
-    const Particles& p = s.p;
-    Energy e{0, 0, 0};
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!p.active[i]) continue;
-      e.kinetic += 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]);
-      if (p.inv_inertia[i] > 0) e.kinetic += 0.5 / p.inv_inertia[i] * dot(p.omega[i], p.omega[i]);
-      e.potential -= p.mass[i] * dot(s.model.gravity, p.position[i]);
-      for (int q = s.nl.start[i]; q < s.nl.start[i + 1]; ++q) {
-        const int j = s.nl.index[static_cast<std::size_t>(q)];
-        if (!p.active[j]) continue;
-        const double reach = p.radius[i] + p.radius[j];
-        const double ov = reach - norm(p.position[i] - p.position[j]);
-        if (ov > 0) e.elastic += Law::elastic_energy(ov, p.radius[i] * p.radius[j] / reach, s.model.particle);
-      }
-      for_each_wall(s.walls, enabled_walls(s.walls), p.position[i], p.radius[i], [&](const WallTouch& w) {
-        e.elastic += Law::elastic_energy(p.radius[i] - w.distance, p.radius[i], s.model.wall);
-      });
-    }
-    return e;
-  });
 }
 
 }  // namespace cf::dem

@@ -17,6 +17,7 @@ void Particles::resize(std::size_t n) {
   wall_rolling.resize(n * max_wall_contacts);
   asleep.resize(n, state_awake);
   calm.resize(n);
+  loaded.resize(n);
   stir.resize(n);
   wake.resize(n);
 }

@@ -54,6 +54,9 @@ struct Particles {
   // last step and its StarMotion not yet frozen) and the steps the sleep test has held in a row.
   std::vector<signed char> asleep;
   std::vector<int> calm;
+  // A sleeper's load may have changed: bit 0, an awake partner touched it since the last audit
+  // (set from any thread); bit 1, it had at the start of this audit (the sleepers audited).
+  std::vector<signed char> loaded;
   // Per step: the largest motion of a touching partner, and a contact of a sleeper began or
   // ended (set from any thread, relaxed atomic).
   std::vector<double> stir;
@@ -175,13 +178,15 @@ struct Walls {
 // partners' motion and its acceleration have stayed below the thresholds for `hold` steps while
 // it touches something is frozen (not integrated, its pairs with other sleepers and its walls
 // not evaluated, its forces kept) until a touching partner moves faster than `speed` or one of
-// its contacts begins or ends.
+// its contacts begins or ends, or, at an audit (every `audit` steps, of the sleepers an awake
+// partner touched since the last one), the force on it has grown beyond the sleep acceleration.
 enum SleepState : signed char { state_awake = 0, state_asleep = 1, state_falling_asleep = 2 };
 struct Sleep {
   bool on = false;
   double speed = 0.0;         // m/s: on |v| and r |omega| of the particle and its partners
   double acceleration = 0.0;  // m/s^2: on |F| / m
   long hold = 0;              // steps
+  long audit = 0;             // steps between audits of the sleepers' forces (0: none)
 };
 
 // The sub-models are indices into the lists of dem/models.hpp.

@@ -22,8 +22,8 @@ using namespace test;
 constexpr double r = 0.0025;
 
 // The default case's thresholds (1 mm/s, g / 10) held for 1,000 steps (0.033 s at dt = t_c / 20:
-// short tests).
-Sleep test_sleep() { return {true, 1e-3, 0.1 * 9.81, 1000}; }
+// short tests), audited every 5 steps (t_c / 4, as make_sleep gives the default case).
+Sleep test_sleep() { return {true, 1e-3, 0.1 * 9.81, 1000, 5}; }
 
 // Spheres of radius r resting on a flat plane at the chute-frame (s, y) given, friction 0.5
 // (walls and particles), restitution 0.5, spin blocked so that nothing rolls: at rest within a
@@ -76,8 +76,10 @@ TEST(Sleep, ASphereAtRestFallsAsleepAfterTheHoldAndStaysPut) {
   EXPECT_EQ(s.p.position[0].x, x.x);  // frozen, not just slow
   EXPECT_EQ(s.p.position[0].y, x.y);
   EXPECT_EQ(s.p.position[0].z, x.z);
-  EXPECT_EQ(s.p.base_force[0].z, base.z);
-  EXPECT_EQ(s.p.wall_spring[0].y, spring.y);
+  // The audits re-evaluate its forces at rest: the spring force alone, without the dashpot of
+  // its last motion (below 1 mm/s), so within the same 0.1 % of its weight.
+  EXPECT_NEAR(s.p.base_force[0].z, weight, 1e-3 * weight);
+  EXPECT_EQ(s.p.wall_spring[0].y, spring.y);  // at rest an evaluation does not change a spring
 }
 
 // Two sleepers 3 cm apart; a third sphere dropped from 2 mm above onto the first: the first
@@ -110,6 +112,49 @@ TEST(Sleep, ASphereDroppedOntoSleepersWakesTheOneItHitsOnly) {
   EXPECT_NE(s.p.asleep[1], state_awake);
   EXPECT_EQ(s.p.position[1].x, far.x);
   EXPECT_EQ(s.p.position[1].z, far.z);
+}
+
+// docs/physics.md §2 "Sleeping": load that reaches a sleeper through an awake partner creeping
+// slower than the sleep speed (so no wake by motion, and no contact begins or ends) is seen at
+// the next audit. A stack of two spheres on a level bed falls asleep; the top one is woken and
+// made 1.5 times heavier over 600 steps (it sinks by 0.5 m g / k_n = 0.8 um, at 3e-5 m/s against
+// the sleep speed of 1e-3). The bottom one then carries 0.5 m g more than its frozen forces
+// balance, five times the sleep acceleration: with audits it wakes once the extra load passes
+// a_s m (10 % more weight, step 120) and sinks into the bed under it; without audits
+// (how sleeping was built before) it sleeps on, holding up the heavier sphere with its old forces.
+TEST(Sleep, LoadArrivingThroughACreepingPartnerWakesTheSleeperAtAnAudit) {
+  const Chute chute = plane_chute(0.0);
+  for (const long audit : {0L, 5L}) {
+    System s = spheres_on_plane(chute, {{1.0, 0.0}});
+    s.model.sleep.audit = audit;
+    const std::size_t top = s.p.add(s.p.position[0] + V3{0.0, 0.0, 2.0 * r}, r, density);
+    s.p.inv_inertia[top] = 0.0;
+    build_neighbours(s);
+    for (int k = 0; k < 2500; ++k) step(s);
+    ASSERT_EQ(count_asleep(s.p), 2);
+    const V3 bottom = s.p.position[0];
+    s.p.asleep[top] = state_awake;
+    const double m0 = s.p.mass[top];
+    long woke = -1;
+    for (int k = 1; k <= 600; ++k) {
+      s.p.mass[top] = m0 * (1.0 + 0.5 * k / 600.0);
+      s.p.inv_mass[top] = 1.0 / s.p.mass[top];
+      s.p.calm[top] = 0;  // it keeps creeping: not asleep again within the ramp
+      step(s);
+      ASSERT_LT(norm(s.p.velocity[top]), s.model.sleep.speed);  // it creeps: no wake by motion
+      if (woke < 0 && s.p.asleep[0] == state_awake) woke = k;
+    }
+    if (audit == 0) {
+      EXPECT_EQ(woke, -1);
+      EXPECT_EQ(s.p.position[0].z, bottom.z);
+      continue;
+    }
+    // The extra load reaches a_s m = 0.1 m g at step 120 (both spheres have the same mass); it
+    // is seen at the next audit (every 5 steps); the creep's lag behind the ramp is a few steps.
+    EXPECT_GE(woke, 115);
+    EXPECT_LE(woke, 135);
+    EXPECT_LT(s.p.position[0].z, bottom.z - 1e-8);  // it took the load: sinks by 0.5 m g / k_n = 0.8 um
+  }
 }
 
 // A heap of 1105 spheres (more than the 1024 from which the passes run in parallel) on a flat
@@ -210,7 +255,7 @@ TEST(Sleep, UnmetThresholdsChangeNothing) {
   for (int t : {1, 2}) {
     omp_set_num_threads(t);
     System a = bouncing_cap(chute, m, 1500), b = a;
-    b.model.sleep = {true, 0.0, 9.81, 1};
+    b.model.sleep = {true, 0.0, 9.81, 1, 1};  // and an audit at every step
     for (int k = 0; k < 600; ++k) {  // a spatial sort at step 500
       step(a);
       step(b);
