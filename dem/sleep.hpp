@@ -93,6 +93,9 @@ inline void sleep_test(Particles& p, std::size_t j, double stir, const Sleep& sl
   if (++p.calm[j] < sleep.hold) return;
   p.asleep[j] = state_falling_asleep;  // its StarMotion is frozen by the next drift
   p.velocity[j] = p.omega[j] = V3{};
+  // Its forces held dashpot forces of its last motion: the next audit evaluates them at rest, and
+  // wakes it if they do not balance (a particle creeping steadily, its dashpots holding it back).
+  mark_loaded(p, j);
 }
 
 }  // namespace cf::dem
