@@ -205,7 +205,11 @@ bool Writer::continue_in(const std::filesystem::path& previous) {
   int dst = -1, src = -1;
   if (nc_open(previous.c_str(), NC_WRITE, &dst) != NC_NOERR) return false;
   Copied copied;
+  // The new records are read once, in order: without a chunk cache (the writer's few MB per
+  // variable held 38 MB more at a checkpoint of the default case).
+  nc_set_chunk_cache(0, 0, 0.0f);
   int status = nc_open(final_.c_str(), NC_NOWRITE, &src);
+  small_chunk_cache();
   if (status == NC_NOERR) {
     status = bring_up_to_date(src, dst, written_from_, att_vars_, copied);
     nc_close(src);

@@ -210,8 +210,7 @@ void final_kick(Particles& p, std::size_t i, const SpinParams& m, const typename
 // sleep test.
 // At an `audit` a sleeper's sums are completed too, and it wakes if they have grown too large.
 template <class Rolling, class Spin, bool Sleep>
-void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const typename Spin::Prepared* kick,
-                    bool audit) {
+void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const typename Spin::Prepared* kick, bool audit) {
   Particles& p = s.p;
   const NeighbourList& nl = s.nl;
   if (!p.active[j]) return;

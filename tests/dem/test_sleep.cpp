@@ -256,7 +256,7 @@ TEST(Sleep, UnmetThresholdsChangeNothing) {
     omp_set_num_threads(t);
     System a = bouncing_cap(chute, m, 1500), b = a;
     b.model.sleep = {true, 0.0, 9.81, 1, 1};  // and an audit at every step
-    for (int k = 0; k < 600; ++k) {  // a spatial sort at step 500
+    for (int k = 0; k < 600; ++k) {           // a spatial sort at step 500
       step(a);
       step(b);
     }
