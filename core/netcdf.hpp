@@ -159,6 +159,8 @@ class Writer {
   // The final file copied to a new temporary and opened there; "" or what failed (the Writer
   // is then inert).
   std::string copy_and_open();
+  // Open in its temporary, nothing written since the checkpoint; `copied` what it took.
+  void start_interval(const Copied& copied);
   std::filesystem::path final_, temp_;
   int ncid_ = -1;
   bool committed_ = false;

@@ -191,12 +191,16 @@ std::string Writer::copy_and_open() {
     fs::remove(temp_, rc);
     return ec ? ec.message() : nc_strerror(status);
   }
+  start_interval({0, committed_id_.size, true});
+  return "";
+}
+
+void Writer::start_interval(const Copied& copied) {
   committed_ = false;
   written_from_.clear();
   att_vars_.clear();
   defined_ = false;
-  copied_ = {0, committed_id_.size, true};
-  return "";
+  copied_ = copied;
 }
 
 bool Writer::continue_in(const std::filesystem::path& previous) {
@@ -220,11 +224,7 @@ bool Writer::continue_in(const std::filesystem::path& previous) {
   }
   temp_ = previous;
   ncid_ = dst;
-  committed_ = false;
-  written_from_.clear();
-  att_vars_.clear();
-  defined_ = false;
-  copied_ = copied;
+  start_interval(copied);
   return true;
 }
 

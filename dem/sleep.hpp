@@ -31,17 +31,17 @@ inline void start_audit(Particles& p, std::size_t a) {
   p.loaded[a] = p.asleep[a] != state_awake && (p.loaded[a] & 1) ? 2 : 0;
 }
 
-// Whether every partner in row i sleeps, and at an audit none of them is audited (then a
-// sleeper's row has nothing to evaluate).
+// Whether a's sums stay as they are at this step: it sleeps and is not audited.
+inline bool frozen(const Particles& p, std::size_t a, bool audit) {
+  return p.asleep[a] != state_awake && !(audit && stale(p, a));
+}
+
+// Whether every partner in row i is frozen (then a sleeper's row has nothing to evaluate).
 inline bool quiet_row(const Particles& p, const NeighbourList& nl, std::size_t i, bool audit) {
-  const signed char* asleep = p.asleep.data();
   const int* index = nl.index.data();
-  bool awake = false;
-  for (int k = nl.start[i], end = nl.start[i + 1]; k < end; ++k) awake |= asleep[index[k]] == state_awake;
-  if (audit)
-    for (int k = nl.start[i], end = nl.start[i + 1]; k < end && !awake; ++k)
-      awake = stale(p, static_cast<std::size_t>(index[k]));
-  return !awake;
+  for (int k = nl.start[i], end = nl.start[i + 1]; k < end; ++k)
+    if (!frozen(p, static_cast<std::size_t>(index[k]), audit)) return false;
+  return true;
 }
 
 // The largest motion among the partners of j's reverse row (pairs from other tiles) that touch

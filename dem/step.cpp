@@ -70,7 +70,7 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
   double load = p.rolling_load[i];
   const signed char* asleep = p.asleep.data();
   const bool i_sleeps = Sleep && asleep[i] != state_awake;
-  const bool dozing = i_sleeps && !(audit && stale(p, i));  // its own sums stay frozen
+  const bool dozing = Sleep && frozen(p, i, audit);  // its own sums stay as they are
   double stir = Sleep ? p.stir[i] : 0.0;
   V3 no_history{};
   constexpr int block = 64;
@@ -86,8 +86,7 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
         if (touching[k + prefetch_ahead]) __builtin_prefetch(&star[ahead]);
       }
       if constexpr (Sleep)
-        if (dozing && asleep[index[k]] != state_awake && !(audit && stale(p, static_cast<std::size_t>(index[k]))))
-          continue;  // two sleepers, neither audited: frozen
+        if (dozing && frozen(p, static_cast<std::size_t>(index[k]), audit)) continue;  // both frozen
       const SphereXR c = sphere[index[k]];
       const V3 d = xi - c.x;
       const double reach = ri + c.r;
@@ -133,7 +132,7 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
       if constexpr (Sleep)
         if (i_sleeps != (asleep[j] != state_awake)) mark_loaded(p, i_sleeps ? i : j);
       if (j < tile_end) {  // j's share now
-        if (!Sleep || asleep[j] == state_awake || (audit && stale(p, j)))
+        if (!Sleep || !frozen(p, j, audit))
           add_partner_share<Rolling, Load>({p.force[j], p.torque[j], p.contacts[j], p.rolling_load[j]}, c.r, ri, n,
                                            cf.force, cf.torque);
         if constexpr (Sleep) p.stir[j] = std::max(p.stir[j], star[i].motion);
@@ -214,11 +213,11 @@ void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const type
   Particles& p = s.p;
   const NeighbourList& nl = s.nl;
   if (!p.active[j]) return;
-  const bool dozing = Sleep && p.asleep[j] != state_awake;
-  if (dozing && !(audit && stale(p, j))) {
+  if (Sleep && frozen(p, j, audit)) {
     wake_test(p, j, reverse_stir(p, nl, j), s.model.sleep);
     return;
   }
+  const bool audited = Sleep && p.asleep[j] != state_awake;  // a sleeper audited at this step
   const int first = nl.reverse_start[j], last = nl.reverse_start[j + 1];
   const double alpha = s.model.local_damping;
   if (first < last || alpha > 0.0) {  // else the sums of the rows stand as they are
@@ -245,7 +244,7 @@ void reverse_forces(System& s, std::size_t j, const SpinParams& spin, const type
     p.contacts[j] = contacts;
     p.rolling_load[j] = load;
   }
-  if (dozing) {
+  if (audited) {
     audit_test(p, j, reverse_stir(p, nl, j), s.model.sleep);
     return;
   }
@@ -262,7 +261,7 @@ bool tile_forces(System& s, std::size_t first, std::size_t end, bool audit) {
   for (std::size_t i = first; i < end; ++i) {
     if constexpr (Sleep) {
       p.stir[i] = 0.0;
-      if (p.asleep[i] != state_awake && !(audit && stale(p, i))) continue;
+      if (frozen(p, i, audit)) continue;
     }
     p.force[i] = p.torque[i] = V3{};
     p.contacts[i] = 0;
@@ -271,8 +270,7 @@ bool tile_forces(System& s, std::size_t first, std::size_t end, bool audit) {
   bool ok = true;
   for (std::size_t i = first; i < end; ++i) {
     if constexpr (Sleep)
-      if (p.asleep[i] != state_awake && !(audit && stale(p, i)) && quiet_row(p, s.nl, i, audit))
-        continue;  // most sleepers: nothing to do
+      if (frozen(p, i, audit) && quiet_row(p, s.nl, i, audit)) continue;  // most sleepers: nothing to do
     ok &= row_forces<Law, Rolling, Load, prefetch, Sleep>(s, i, end, audit);
   }
   return ok;

@@ -133,6 +133,14 @@ void finish(nc::Writer& w) {
   w.commit(nc::status_complete);
 }
 
+// A run's first checkpoint: the file defined, the static field and record 0 written.
+void first_checkpoint(nc::Writer& w) {
+  define(w);
+  put_ids(w, 0);
+  put_record(w, 0);
+  w.checkpoint();
+}
+
 std::vector<std::string> files_in(const fs::path& d) {
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(d)) out.push_back(e.path().filename().string());
@@ -247,10 +255,7 @@ TEST(NetCDF, CheckpointsDoNotWriteUnderAReaderAndLeaveNoTemporary) {
   const TempDir d("reader");
   {
     nc::Writer w(d / "out.nc");
-    define(w);
-    put_ids(w, 0);
-    put_record(w, 0);
-    w.checkpoint();
+    first_checkpoint(w);
     put_record(w, 1);
     w.checkpoint();
     EXPECT_FALSE(w.last_checkpoint().whole_file);
@@ -282,10 +287,7 @@ TEST(NetCDF, CheckpointsDoNotWriteUnderAReaderAndLeaveNoTemporary) {
 TEST(NetCDF, ACheckpointDoesNotGoOnInAFileSomeoneElseReplaced) {
   const TempDir d("replaced");
   nc::Writer w(d / "out.nc");
-  define(w);
-  put_ids(w, 0);
-  put_record(w, 0);
-  w.checkpoint();
+  first_checkpoint(w);
   nc::write_text_atomic(d / "out.nc", "someone else's");
   put_record(w, 1);
   w.checkpoint();
