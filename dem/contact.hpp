@@ -28,7 +28,8 @@ struct ContactGeometry {
   // (an O(dt) error of up to 2 % at e = 0.3 and t_c / 20).
   double first_step_fraction = 1.0;
   // For a rolling resistance (dem/rolling_*.hpp) only: omega_i - omega_j (omega_i at a wall),
-  // rad/s, and the reduced moment of inertia I_r of the rolling pair, kg m^2.
+  // rad/s, and the reduced moment of inertia I_r of the rolling pair, kg m^2 (set only when the
+  // rolling dashpot acts, eta_r > 0: it enters nothing else).
   V3 spin{};
   double rolling_inertia = 0.0;
 };

@@ -9,7 +9,8 @@
 //    the contact force in the pair and wall passes: `torque(geometry, params, force, history, dt)`
 //    returns the torque on i (its partner takes the opposite; `has_torque`); `has_history` says
 //    whether it keeps a vector per contact (kept like the tangential spring: across rebuilds,
-//    sorts and resumes); `describe(params)` is its line in `check`.
+//    sorts and resumes); a model with a torque says with `uses_inertia(params)` whether it reads
+//    the pair's I_r (ContactGeometry::rolling_inertia); `describe(params)` is its line in `check`.
 // "free" and "none" do nothing. rolling_load is the sum of R* F_n over the particle's contacts, N m.
 #include <string>
 #include <string_view>

@@ -32,6 +32,9 @@ struct EpsdRollingResistance {
                        p.rolling_friction, p.rolling_damping);
   }
 
+  // Whether the contact needs I_r (ContactGeometry::rolling_inertia): for the dashpot only.
+  static bool uses_inertia(const ContactParams& p) { return p.rolling_damping > 0.0; }
+
   static V3 torque(const ContactGeometry& g, const ContactParams& p, const ContactForce& f, V3& theta, double dt) {
     const V3 n = g.normal;
     const V3 w_r = g.spin - dot(g.spin, n) * n;
@@ -48,7 +51,7 @@ struct EpsdRollingResistance {
       return m;
     }
     theta = t;
-    const double c_r = 2.0 * p.rolling_damping * std::sqrt(g.rolling_inertia * k_r);
+    const double c_r = uses_inertia(p) ? 2.0 * p.rolling_damping * std::sqrt(g.rolling_inertia * k_r) : 0.0;
     return m - c_r * w_r;
   }
 };

@@ -121,7 +121,8 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
                         mi * mj / (mi + mj), ri * c.r / reach};
       if constexpr (Rolling::has_torque) {
         g.spin = wi - b.omega;
-        g.rolling_inertia = 1.0 / (1.0 / inertia_about_contact(mi, ri) + 1.0 / inertia_about_contact(mj, c.r));
+        if (Rolling::uses_inertia(m.particle))  // I_r: three divisions, for the rolling dashpot only
+          g.rolling_inertia = 1.0 / (1.0 / inertia_about_contact(mi, ri) + 1.0 / inertia_about_contact(mj, c.r));
       }
       V3& roll = Rolling::has_history ? rolling[k] : no_history;
       if (!was[h]) {  // a new contact: no history yet

@@ -76,7 +76,7 @@ def figures(d):
     ax.set_xlabel(xlabel)
     ax.set_ylabel("DEM basal mu_eff")
     ax.set_title("DEM basal friction and the fitted Pouliquen–Forterre law")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower right", framealpha=0.9)  # "best" would search every sample
     imgs.append(save(fig, _Dir(d), "closure_mu_h"))
 
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
@@ -93,7 +93,7 @@ def figures(d):
     ax.set_ylabel("DEM basal mu_eff")
     ax.set_ylim(0, min(2.0, np.nanquantile(mu[moving], 0.995) * 1.2) if moving.any() else 1)
     ax.set_title(f"moving cells: RMS residual {f['rms_law']:.3f} (law), {f['rms_constant']:.3f} (constant)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="lower right", framealpha=0.9)  # "best" would search every sample
     imgs.append(save(fig, _Dir(d), "closure_mu_fr"))
     return imgs
 

@@ -63,6 +63,18 @@ def main(src):
     base, runs = vc.sweep_runs(os.path.join(src, "cases", "sweeps", "calibration_40P1.toml"))
     expect(len(runs) >= 2 and all(len(r) == 1 and r[0].startswith(vc.CALIBRATED + "=") for r in runs),
            f"calibration sweep: one parameter, {vc.CALIBRATED}: {runs}")
+    # The run of a sweep a later step takes its DEM from (the 45 deg closure run: the dams sweep's
+    #    80 mm run): values compared as numbers ("0.08" as the manifest writes it), finished runs only.
+    with tempfile.TemporaryDirectory() as d:
+        with open(os.path.join(d, "sweep_runs.toml"), "w") as f:
+            f.write('[[run]]\nname = "01"\nstatus = "done"\n[run.values]\n"dam.height" = "0.04"\n'
+                    '[[run]]\nname = "02"\nstatus = "failed"\n[run.values]\n"dam.height" = "0.08"\n'
+                    '[[run]]\nname = "03"\nstatus = "done"\n[run.values]\n"dam.height" = "0.080"\n')
+        expect(vc.sweep_run_with(d, {"dam.height": 0.08}) == os.path.join(d, "03"), "sweep_run_with: 0.080 = 0.08")
+        expect(vc.sweep_run_with(d, {"dam.height": 0.02}) is None, "sweep_run_with: no such run")
+        expect(vc.sweep_run_with(os.path.join(d, "none"), {"dam.height": 0.04}) is None, "sweep_run_with: no sweep")
+    closure = [st for st in vc.plan(d, False) if st["name"] == "closure_45P2_h80"]
+    expect(len(closure) == 1 and closure[0]["seed"] == "dams_45P2", f"closure step seeded from the dams sweep: {closure}")
     # When a cumulative series (mass over the dam top) reaches 99 % of its final value.
     from chuteflow_py.validation import measure as vm
     expect(vm.settled_by([0.0, 1.0, 2.0, 3.0], [0.0, 5.0, 9.95, 10.0]) == 2.0, "settled_by: 99 % at t = 2")

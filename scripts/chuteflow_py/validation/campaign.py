@@ -64,8 +64,10 @@ def plan(out, smoke):
              set=main + [stations(P1)], seed="calibration", closure=not smoke),
         dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=dams + [stations(P2)]),
         # The closure fitted to the DEM at 45 degrees (docs/closure.md); the smoke runs are too small to fit.
+        # Its DEM is the dams sweep's 80 mm run (the same case), reused through the seed.
         *([dict(name="closure_45P2_h80", kind="paired", src=os.path.join(CASES, "chiou45_P2_h80.toml"), frozen=True,
-                set=dams + [stations(P2)], closure=True)] if not smoke else []),
+                set=dams + [stations(P2)], closure=True, seed="dams_45P2", seed_values={"dam.height": 0.08})]
+          if not smoke else []),
         dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
              set=sens + [stations(P1)]),
@@ -118,6 +120,20 @@ def sweep_runs(src):
             combos = [c + [(k, v)] for c in combos for v in vals]
     base = os.path.normpath(os.path.join(os.path.dirname(src), sw["base"]))
     return base, [fixed + [f"{k}={toml_value(v)}" for k, v in combo] for combo in combos]
+
+
+def sweep_run_with(sweep_dir, values):
+    """The directory of the finished run of a sweep whose values include `values` (numbers
+    compared as numbers), or None."""
+    def same(a, b):
+        try:
+            return float(a) == float(b)
+        except (TypeError, ValueError):
+            return a == b
+    for name, vals, status in sweep_run_dirs(sweep_dir):
+        if status == "done" and all(k in vals and same(vals[k], v) for k, v in values.items()):
+            return os.path.join(sweep_dir, name)
+    return None
 
 
 def sweep_run_dirs(sweep_dir):
@@ -245,12 +261,14 @@ def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
             n, steps_n, dt = check_info(exe, case, ov)
             settle = settle_time / dt if math.isfinite(dt) and dt > 0 else 0
             sub += n * (steps_n + settle)
+        sub_note = ""
         if st["name"] == "case1_40P1_h80":
             sub_note = " (none if the calibration's chosen run is reused)"
-        else:
-            sub_note = ""
+        elif st.get("seed_values"):  # always the run of the sweep it names
+            sub_note = f" (none: {st['seed']}'s run is reused, not counted)"
         echo(f"  {st['name']:28s} {len(runs):2d} DEM runs, {sub:.3g} particle-steps{sub_note}")
-        total += sub
+        if not st.get("seed_values"):
+            total += sub
     return total
 
 
