@@ -199,41 +199,34 @@ void Writer::standard_attributes(const Case& c, std::string_view title) {
 
 void Writer::end_define() { check(nc_enddef(ncid_), "end define mode"); }
 
-void Writer::put(int varid, const double* data) {
-  touch(varid, 0);
-  check(nc_put_var_double(ncid_, varid, data), "write");
+namespace {
+std::size_t first_record(const std::vector<std::size_t>& start) { return start.empty() ? 0 : start[0]; }
+}  // namespace
+
+void Writer::wrote(int varid, std::size_t from, int status) {
+  check(status, "write");
+  touch(varid, from);
 }
-void Writer::put(int varid, const float* data) {
-  touch(varid, 0);
-  check(nc_put_var_float(ncid_, varid, data), "write");
-}
-void Writer::put(int varid, const int* data) {
-  touch(varid, 0);
-  check(nc_put_var_int(ncid_, varid, data), "write");
-}
-void Writer::put(int varid, const signed char* data) {
-  touch(varid, 0);
-  check(nc_put_var_schar(ncid_, varid, data), "write");
-}
+
+void Writer::put(int varid, const double* data) { wrote(varid, 0, nc_put_var_double(ncid_, varid, data)); }
+void Writer::put(int varid, const float* data) { wrote(varid, 0, nc_put_var_float(ncid_, varid, data)); }
+void Writer::put(int varid, const int* data) { wrote(varid, 0, nc_put_var_int(ncid_, varid, data)); }
+void Writer::put(int varid, const signed char* data) { wrote(varid, 0, nc_put_var_schar(ncid_, varid, data)); }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const double* data) {
-  touch(varid, start.empty() ? 0 : start[0]);
-  check(nc_put_vara_double(ncid_, varid, start.data(), count.data(), data), "write");
+  wrote(varid, first_record(start), nc_put_vara_double(ncid_, varid, start.data(), count.data(), data));
 }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const float* data) {
-  touch(varid, start.empty() ? 0 : start[0]);
-  check(nc_put_vara_float(ncid_, varid, start.data(), count.data(), data), "write");
+  wrote(varid, first_record(start), nc_put_vara_float(ncid_, varid, start.data(), count.data(), data));
 }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const int* data) {
-  touch(varid, start.empty() ? 0 : start[0]);
-  check(nc_put_vara_int(ncid_, varid, start.data(), count.data(), data), "write");
+  wrote(varid, first_record(start), nc_put_vara_int(ncid_, varid, start.data(), count.data(), data));
 }
 void Writer::put(int varid, const std::vector<std::size_t>& start, const std::vector<std::size_t>& count,
                  const signed char* data) {
-  touch(varid, start.empty() ? 0 : start[0]);
-  check(nc_put_vara_schar(ncid_, varid, start.data(), count.data(), data), "write");
+  wrote(varid, first_record(start), nc_put_vara_schar(ncid_, varid, start.data(), count.data(), data));
 }
 
 int Writer::id(std::string_view var_name) const {

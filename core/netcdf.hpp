@@ -155,6 +155,8 @@ class Writer {
   void check(int status, std::string_view what) const;
   // Marks variable varid written from record (along its first dimension) `from` on.
   void touch(int varid, std::size_t from);
+  // A put's netCDF status checked, and what it wrote marked (touch).
+  void wrote(int varid, std::size_t from, int status);
   bool continue_in(const std::filesystem::path& previous);
   // The final file copied to a new temporary and opened there; "" or what failed (the Writer
   // is then inert).

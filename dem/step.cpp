@@ -73,6 +73,8 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
   const bool dozing = Sleep && frozen(p, i, audit);  // its own sums stay as they are
   double stir = Sleep ? p.stir[i] : 0.0;
   V3 no_history{};
+  bool inertia = false;  // whether the rolling resistance reads I_r (three divisions per contact)
+  if constexpr (Rolling::has_torque) inertia = Rolling::uses_inertia(m.particle);
   constexpr int block = 64;
   int hit[block];
   signed char was[block];
@@ -121,7 +123,7 @@ bool row_forces(System& s, std::size_t i, std::size_t tile_end, bool audit) {
                         mi * mj / (mi + mj), ri * c.r / reach};
       if constexpr (Rolling::has_torque) {
         g.spin = wi - b.omega;
-        if (Rolling::uses_inertia(m.particle))  // I_r: three divisions, for the rolling dashpot only
+        if (inertia)
           g.rolling_inertia = 1.0 / (1.0 / inertia_about_contact(mi, ri) + 1.0 / inertia_about_contact(mj, c.r));
       }
       V3& roll = Rolling::has_history ? rolling[k] : no_history;
