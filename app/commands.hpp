@@ -18,6 +18,7 @@ struct CommonArgs {
   bool resume = false;                 // dem: continue from DIR/checkpoint.nc
   bool force = false;                  // paired, sweep: redo finished parts
   std::string emit;                    // sweep: "slurm" writes a job-array script instead of running
+  int jobs = 0;                        // sweep: paired runs at once (0: the usable cores / dem.threads)
   std::vector<std::string> fragments;  // --with: case fragments merged before --set (fragment_overrides)
   bool closure = false;                // paired: a second SH run with the fitted closure
   RunOptions run_options() const;

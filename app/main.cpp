@@ -150,6 +150,10 @@ int main(int argc, char** argv) {
       ->add_option("--emit", args.emit,
                    "slurm: write DIR/sweep.slurm (a job array, one paired run per task) instead of running")
       ->check(CLI::IsMember({"slurm"}));
+  sweep
+      ->add_option("--jobs", args.jobs,
+                   "paired runs at once (default: the cores this process may use, divided by dem.threads)")
+      ->check(CLI::Range(1, 4096));
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,7 @@
 #include "app/sweep.hpp"
 
 #include <fmt/format.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -152,11 +153,14 @@ void validate_sweep(const Sweep& s, const std::vector<std::string>& cli_override
   }
 }
 
-SweepSlots sweep_slots(int cores, std::size_t runs, long dem_threads_requested) {
+SweepSlots sweep_slots(int cores, std::size_t runs, long dem_threads_requested, int jobs_requested) {
   SweepSlots sl;
   cores = std::max(cores, 1);
   const int n = static_cast<int>(std::max<std::size_t>(runs, 1));
-  if (dem_threads_requested > 0) {
+  if (jobs_requested > 0) {
+    sl.jobs = std::min(jobs_requested, n);
+    sl.dem_threads = dem_threads_requested > 0 ? static_cast<int>(dem_threads_requested) : std::max(1, cores / sl.jobs);
+  } else if (dem_threads_requested > 0) {
     sl.dem_threads = static_cast<int>(dem_threads_requested);
     sl.jobs = std::clamp(cores / sl.dem_threads, 1, n);
   } else {
@@ -164,6 +168,13 @@ SweepSlots sweep_slots(int cores, std::size_t runs, long dem_threads_requested) 
     sl.dem_threads = std::max(1, cores / sl.jobs);
   }
   return sl;
+}
+
+int usable_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 }  // namespace cf::app

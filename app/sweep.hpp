@@ -44,12 +44,16 @@ Sweep read_sweep_file(const std::filesystem::path& path);
 void validate_sweep(const Sweep& s, const std::vector<std::string>& cli_overrides);
 
 // How many paired runs at once and how many DEM threads each, on `cores` cores.
-// dem_threads_requested: dem.threads given in the sweep (0 = not given).
+// dem_threads_requested: dem.threads given in the sweep (0 = not given); jobs_requested: --jobs
+// (0 = not given).
 struct SweepSlots {
   int jobs = 1;
   int dem_threads = 1;
 };
-SweepSlots sweep_slots(int cores, std::size_t runs, long dem_threads_requested);
+SweepSlots sweep_slots(int cores, std::size_t runs, long dem_threads_requested, int jobs_requested = 0);
+// The cores this process may run on (its CPU affinity: a batch system's allocation, taskset),
+// at least 1.
+int usable_cores();
 
 // The file name a value takes in a run directory name ([A-Za-z0-9.+-], others '_').
 std::string name_part(std::string_view text);
@@ -58,8 +62,9 @@ std::string name_part(std::string_view text);
 std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const std::filesystem::path& dir,
                                      const std::vector<std::string>& cli, int dem_threads, bool force);
 
+// jobs: paired runs at once (0: usable_cores() / dem.threads, one DEM thread each by default).
 int sweep_run(const Sweep& s, const std::filesystem::path& dir, const std::vector<std::string>& cli_overrides,
-              const RunOptions& o);
+              const RunOptions& o, int jobs = 0);
 
 // `--emit slurm`: DIR/sweep.slurm, a Slurm job array of one `chuteflow paired` run per task into
 // the same DIR/<run> directories (app/sweep_slurm.cpp); `chuteflow sweep` afterwards skips the

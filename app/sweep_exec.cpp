@@ -93,7 +93,7 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
   return a;
 }
 
-int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o) {
+int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o, int jobs) {
   validate_sweep(s, cli);
   ensure_run_dir(dir);
   const Log& log = o.log;
@@ -108,8 +108,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
     rec.push_back({run.name, run.values, finished ? "done" : "not run", "", {}});
     if (!finished) todo.push_back(i);
   }
-  const SweepSlots sl =
-      sweep_slots(static_cast<int>(std::thread::hardware_concurrency()), todo.size(), requested_dem_threads(s, cli));
+  const SweepSlots sl = sweep_slots(usable_cores(), todo.size(), requested_dem_threads(s, cli), jobs);
   log.info("sweep: {} runs ({} to do), {} at once with {} DEM thread{} each; output in {}", s.runs.size(), todo.size(),
            sl.jobs, sl.dem_threads, sl.dem_threads == 1 ? "" : "s", dir.string());
   Progress pr{log, s.runs.size(), s.runs.size() - todo.size(), steady_seconds(), {}, -1e9};

@@ -166,7 +166,7 @@ void write_metrics(nc::Writer& w, const DepositMetrics& m, double final_time) {
         "in both over wetted cells in either; protected_area_dem, protected_area_sh (m2): dry cells in the dam's "
         "shadow (downstream of the dam by at most compare.shadow_length, |y| <= dam width / 2) of area "
         "dam_shadow_area (m2); runout_dem_p99 (m): 99th percentile of s over the dem_particles_at_rest (1) DEM "
-        "particles with speed below compare.min_speed; mass_left_chute_dem (kg): released minus on the chute; NaN: "
+        "particles with speed below output.rest_speed; mass_left_chute_dem (kg): released minus on the chute; NaN: "
         "undefined (no wetted cell, no particle at rest, or no dam)");
 }
 

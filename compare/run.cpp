@@ -189,7 +189,8 @@ void run(const std::filesystem::path& dem_nc, const std::filesystem::path& sh_nc
   DepositMetrics m = deposit_metrics(g, w.dem.h, w.sh.h, masks.solid, masks.shadow, s.wet_depth);
   double released = 0.0;
   for (double mi : dem.mass) released += mi;
-  dem_runout(w.particles, released, s.min_speed, m);  // w.particles: the last record's
+  // At rest as everywhere else (the stop at rest, mass_retained): slower than output.rest_speed.
+  dem_runout(w.particles, released, kase.output.rest_speed, m);  // w.particles: the last record's
   write_metrics(out, m, t1);
   out.commit();
   progress.finish(t1, static_cast<double>(tm.dem_records.size()));

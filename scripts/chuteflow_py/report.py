@@ -449,7 +449,7 @@ ATTRIBUTE_INFO = {
     "final_time": ("s", "time of the last compared record"),
     "runout_dem": ("m", "largest s of a cell the DEM deposit wets (h ≥ compare.wet_depth)"),
     "runout_sh": ("m", "largest s of a cell the SH deposit wets (h ≥ compare.wet_depth)"),
-    "runout_dem_p99": ("m", "99th percentile of s of the DEM particles at rest (speed < compare.min_speed)",
+    "runout_dem_p99": ("m", "99th percentile of s of the DEM particles at rest (speed < output.rest_speed)",
                        "none: no particle at rest at the final time"),
     "dem_particles_at_rest": ("1", "DEM particles at rest at the final time"),
     "mass_left_chute_dem": ("kg", "DEM mass that left the chute (past its end or off its side)"),

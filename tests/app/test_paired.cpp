@@ -194,6 +194,15 @@ TEST(Sweep, SlotsCountDemThreads) {
   EXPECT_EQ(sweep_slots(2, 4, 2).jobs, 1);
   EXPECT_EQ(sweep_slots(8, 3, 2).jobs, 3);
   EXPECT_EQ(sweep_slots(0, 0, 0).jobs, 1);
+  // --jobs: that many at once (no more than the runs), the cores shared among them unless
+  // dem.threads is given.
+  EXPECT_EQ(sweep_slots(2, 4, 0, 1).jobs, 1);
+  EXPECT_EQ(sweep_slots(2, 4, 0, 1).dem_threads, 2);
+  EXPECT_EQ(sweep_slots(2, 4, 1, 1).dem_threads, 1);
+  EXPECT_EQ(sweep_slots(8, 3, 0, 6).jobs, 3);
+  EXPECT_EQ(sweep_slots(8, 3, 0, 6).dem_threads, 2);
+  EXPECT_EQ(sweep_slots(2, 4, 2, 4).jobs, 4);  // asked for: more threads than cores, as with dem.threads
+  EXPECT_GE(usable_cores(), 1);
 }
 
 TEST(Sweep, SummaryHasOneRowPerRunAndTheUnionOfMetrics) {

@@ -77,14 +77,22 @@ TEST(Report, MissingFilesAndVariablesGiveSectionsThatSaySo) {
   EXPECT_NE(html.find("profile_u in compare.nc"), std::string::npos);
   EXPECT_NE(html.find("breakdown in compare.nc"), std::string::npos);
   EXPECT_NE(html.find("sh.nc has no dam_force_s"), std::string::npos);  // until the SH writes it
-  // An empty directory still gives the eleven sections, each saying what it needs.
+  // A directory with none of the three files is not a run: exit 2, the directory and the files
+  // named, nothing written.
   const fs::path e = d / "empty";
   fs::create_directories(e);
+  r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(e.string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no dem.nc, sh.nc or compare.nc"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(e / "report.html"));
+  // Only sh.nc: a report, its DEM and comparison sections saying what they need.
+  fs::copy_file(d / "sh.nc", e / "sh.nc");
   r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());
   ASSERT_EQ(r.code, 0) << r.out;
   html = read_text(e / "report.html");
   EXPECT_EQ(count(html, "<h2>"), 11);
-  EXPECT_GE(count(html, "is missing"), 9);
+  EXPECT_GE(count(html, "is missing"), 8);
   // Not a directory: exit 2.
   EXPECT_EQ(run_shell(std::string(CHUTEFLOW_EXE) + " report " + (d / "sh.nc").string()).code, 2);
   fs::remove_all(d);

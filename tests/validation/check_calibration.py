@@ -75,6 +75,25 @@ def main(src):
         expect(vc.sweep_run_with(os.path.join(d, "none"), {"dam.height": 0.04}) is None, "sweep_run_with: no sweep")
     closure = [st for st in vc.plan(d, False) if st["name"] == "closure_45P2_h80"]
     expect(len(closure) == 1 and closure[0]["seed"] == "dams_45P2", f"closure step seeded from the dams sweep: {closure}")
+    # The order of starting (campaign.startable), on the full plan with two slots and made-up costs.
+    steps = vc.plan(d, False)
+    names = lambda sts: [st["name"] for st in sts]  # noqa: E731
+    cost = {"calibration": 9, "dams_45P2": 5, "stiffness": 6, "rolling_exponent": 2, "retarding_time": 3}
+    every = {st["name"] for st in steps}
+    # Nothing done: only the calibration can start, and only with both slots idle.
+    expect(names(vc.startable(steps, set(), 2, 2, cost)) == ["calibration"], "the calibration starts first, alone")
+    expect(vc.startable(steps, set(), 1, 2, cost) == [], "the calibration waits for every slot")
+    expect(vc.slots_of(steps[0], 2) == 2 and vc.slots_of(steps[2], 2) == 1, "the calibration holds every slot")
+    # The calibration done: the two costliest ready steps; the closure waits for the dams sweep.
+    rest = [st for st in steps if st["name"] != "calibration"]
+    first = names(vc.startable(rest, {"calibration"}, 2, 2, cost))
+    expect(first == ["stiffness", "dams_45P2"], f"costliest first: {first}")
+    expect(names(vc.startable(rest, {"calibration"}, 1, 2, cost)) == ["stiffness"], "one slot, one step")
+    left = [st for st in rest if st["name"] not in ("stiffness", "dams_45P2", "case1_40P1_h80")]
+    expect("closure_45P2_h80" not in names(vc.startable(left, {"calibration"}, 2, 2, cost)), "closure needs the dams")
+    done = every - set(names(left))  # with the dams sweep
+    expect(names(vc.startable(left, done, 3, 3, cost)) == ["retarding_time", "rolling_exponent", "closure_45P2_h80"],
+           "closure once the dams sweep has finished, last (its DEM is reused)")
     # When a cumulative series (mass over the dam top) reaches 99 % of its final value.
     from chuteflow_py.validation import measure as vm
     expect(vm.settled_by([0.0, 1.0, 2.0, 3.0], [0.0, 5.0, 9.95, 10.0]) == 2.0, "settled_by: 99 % at t = 2")

@@ -46,8 +46,10 @@ P1, P2 = 0.65, 0.81
 
 
 def plan(out, smoke):
-    """The steps in order. Each: name, kind (sweep/paired), source file, dir, overrides,
-    `seed` (where finished DEM outputs may be taken from) and `closure` (paired --closure)."""
+    """The steps in the order of the document. Each: name, kind (sweep/paired), source file, dir,
+    overrides, `seed` (where finished DEM outputs may be taken from), `closure` (paired
+    --closure) and `alone` (runs with every slot; scripts/validate-paper starts the others as
+    their needs finish, two at once on two cores: campaign.startable)."""
     mode = SMOKE if smoke else FULL
     c = mode["common"]
     main = [f"output.end_time={mode['end_main']}"] + c
@@ -58,7 +60,8 @@ def plan(out, smoke):
     # sh.obstacle = "topography" names the same treatment (docs/savage-hutter.md), so the
     # campaign runs each case once, with the default.
     return [
-        dict(name="calibration", kind="sweep", src=sw("calibration_40P1.toml"), frozen=False,
+        # Every other step waits for the calibration's mu_r: it runs alone, with every slot.
+        dict(name="calibration", kind="sweep", src=sw("calibration_40P1.toml"), frozen=False, alone=True,
              set=main + [stations(P1)]),
         dict(name="case1_40P1_h80", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"), frozen=True,
              set=main + [stations(P1)], seed="calibration", closure=not smoke),
@@ -214,20 +217,36 @@ def link_outputs(src_dir, dest_dir, names=("settled.nc", "dem.nc")):
                 shutil.copy2(s, d)
 
 
-def run_command(argv, log_path, echo):
+def needs(step):
+    """The steps that must have finished before `step` starts: the calibration for a step with
+    the frozen mu_r, and the step it takes its DEM from."""
+    return ({"calibration"} if step["frozen"] else set()) | ({step["seed"]} if step.get("seed") else set())
+
+
+def slots_of(step, total):
+    """Slots (DEM runs at once) a step holds: all of them for a step marked `alone` (the
+    calibration, which every other step waits for), else one (one DEM run at a time)."""
+    return total if step.get("alone") else 1
+
+
+def startable(pending, finished, free, total, cost):
+    """The pending steps to start now, in order, with `free` of `total` slots idle: those whose
+    needs have finished, the costliest first (`cost`: name -> DEM particle-steps), each in one
+    slot; a ready step marked `alone` only when every slot is idle, and nothing beside it."""
+    ready = sorted((st for st in pending if needs(st) <= finished), key=lambda st: -cost.get(st["name"], 0))
+    alone = [st for st in ready if st.get("alone")]
+    if alone:
+        return alone[:1] if free == total else []
+    return ready[:max(free, 0)]
+
+
+def start_command(argv, log_path):
+    """Start argv with its output appended to log_path; (process, start time)."""
     os.makedirs(os.path.dirname(log_path), exist_ok=True)
-    t0 = time.monotonic()
     with open(log_path, "a") as log:
         log.write("$ " + " ".join(argv) + "\n")
         log.flush()
-        p = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
-        try:
-            rc = p.wait()
-        except KeyboardInterrupt:  # Ctrl-C reaches the child too: chuteflow keeps its finished files
-            p.wait()
-            rc = 130
-    echo(f"  exit {rc} after {time.monotonic() - t0:.0f} s (log: {log_path})")
-    return rc
+        return subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT), time.monotonic()
 
 
 def check_info(exe, case, overrides):
@@ -251,8 +270,9 @@ def dem_runs(step, frozen, sweep_file):
 
 def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
     """Print the campaign's DEM particle-steps: flow to end_time plus settling (0.23 s simulated,
-    measured for the filled cap; docs/dem.md)."""
-    total = 0
+    measured for the filled cap; docs/dem.md). Returns the total and each step's (none for a
+    step whose DEM is reused), the order in which steps are started."""
+    total, cost = 0, {}
     for st in steps:
         runs = dem_runs(st, frozen or {"rolling_friction": 0.2},
                         sweep_files.get(st["name"], st["src"]))
@@ -269,7 +289,8 @@ def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
         echo(f"  {st['name']:28s} {len(runs):2d} DEM runs, {sub:.3g} particle-steps{sub_note}")
         if not st.get("seed_values"):
             total += sub
-    return total
+        cost[st["name"]] = 0 if st.get("seed") else sub
+    return total, cost
 
 
 def add_campaign_time(out, seconds):

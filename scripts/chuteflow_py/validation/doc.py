@@ -360,7 +360,8 @@ def section2(c):
           "between records), SH the mass through the downstream faces of the dam's footprint (`mass_over_dam` "
           "of sh.nc; the dam is a bed step of its true height, docs/savage-hutter.md), % of the released mass; "
           "the next columns are when each had reached 99 % of its final value. Run-out: DEM the 99th "
-          "percentile of the particles' s, SH the largest s of a wetted cell.", ""]
+          "percentile of s of the particles at rest (slower than output.rest_speed; compare.nc "
+          "runout_dem_p99), SH the largest s of a wetted cell.", ""]
     th = THRESHOLDS["overflow"]
     for label, w, od, o99, _ in over:
         expect = "stops the overflow" if label == "80 mm" else "does not stop it" if label == "20 mm" else None

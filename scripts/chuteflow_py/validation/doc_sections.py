@@ -223,7 +223,7 @@ def threads_text(r):
         return "its threads unknown"
     cores = os.cpu_count() or 1
     if n == 1:
-        return f"one DEM thread; its sweep ran {cores} such runs at once on the {cores} cores"
+        return f"one DEM thread; the campaign ran {cores} such runs at once on the {cores} cores"
     return f"{n if n > 0 else cores} DEM threads"
 
 

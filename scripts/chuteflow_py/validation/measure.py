@@ -241,12 +241,10 @@ def near_dam_l1(r, near=True):
 
 
 def runout_p99(r):
-    """99th percentile of the active particles' s at the last record (robust to strays), m."""
-    s = r.var("dem", "s", -1)
-    if r.has("dem", "active"):
-        s = s[r.var("dem", "active", -1) > 0]
-    s = s[np.isfinite(s)]
-    return float(np.percentile(s, 99)) if len(s) else NAN
+    """The DEM run-out, m: compare.nc's runout_dem_p99 (compare/fields.cpp, dem_runout: the 99th
+    percentile of s of the particles on the chute slower than output.rest_speed at the last
+    record); NaN where no particle is at rest."""
+    return attr(r, "runout_dem_p99")
 
 
 def isolated_fraction(r):
