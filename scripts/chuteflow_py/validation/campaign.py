@@ -207,7 +207,9 @@ def link_outputs(src_dir, dest_dir, names=("settled.nc", "dem.nc")):
     reuses them only if the case stored in them matches, so a wrong seed costs nothing."""
     os.makedirs(dest_dir, exist_ok=True)
     with open(os.path.join(dest_dir, "seeded_from.txt"), "w") as f:
-        f.write(os.path.abspath(src_dir) + "\n")  # the cost table takes reused parts' wall times from there
+        # Relative, so that the campaign's directory can be moved; the cost table takes reused
+        # parts' wall times from there (measure.wall_seconds).
+        f.write(os.path.relpath(os.path.abspath(src_dir), os.path.abspath(dest_dir)) + "\n")
     for n in names:
         s, d = os.path.join(src_dir, n), os.path.join(dest_dir, n)
         if os.path.exists(s) and not os.path.exists(d):

@@ -269,7 +269,7 @@ def wall_seconds(d):
     seed = os.path.join(d, "seeded_from.txt")
     if os.path.exists(seed):
         with open(seed) as f:
-            src = f.read().strip()
+            src = os.path.join(d, f.read().strip())  # relative to d (an absolute path stays)
         if os.path.isdir(src) and os.path.abspath(src) != os.path.abspath(d):
             for k, v in wall_seconds(src).items():
                 out.setdefault(k, v)
