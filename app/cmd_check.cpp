@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/full_case.hpp"
 #include "core/error.hpp"
+#include "dem/release.hpp"
 
 namespace cf::app {
 
@@ -89,6 +90,11 @@ int run_keys(const std::string& file) {
 
 int run_check(const CommonArgs& a) {
   const FullCase fc = load_case(a.case_path, a.overrides);
+  if (fc.base.release.kind == ReleaseKind::particles) {  // the file read as the DEM reads it
+    dem::Particles p;
+    dem::read_particles_file(fc.base.release.particles_file, fc.base.material.density, p);
+    dem::require_on_chute(fc.base.release.particles_file, p, fc.base.chute_geometry());
+  }
   fmt::print("case {} ({}): valid\n", fc.base.name, fc.base.source);
   if (!fc.base.description.empty()) fmt::print("  {}\n", fc.base.description);
   print(describe_geometry(fc.base));

@@ -18,11 +18,12 @@ namespace fs = std::filesystem;
 
 int run_closure(const CommonArgs& a, const std::string& dir) {
   if (dir.empty()) throw InputError("closure: give the run directory DIR (with compare.nc)");
-  if (!fs::is_directory(dir)) throw InputError(fmt::format("closure {}: not a directory", dir));
+  if (!fs::is_directory(dir))
+    throw InputError(fmt::format("closure {}: {}", dir, fs::exists(dir) ? "not a directory" : "no such directory"));
   const fs::path compare = fs::path(dir) / "compare.nc";
   if (!fs::is_regular_file(compare))
-    throw InputError(
-        fmt::format("closure: {}: no such file (run `chuteflow compare {}` first)", compare.string(), dir));
+    throw InputError(fmt::format("closure: {}: {} (run `chuteflow compare {}` first)", compare.string(),
+                                 fs::exists(compare) ? "not a file" : "no such file", dir));
   require_finished_file(compare);
   const RunOptions o = a.run_options();
   {

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 int run_compare(const CommonArgs& a, const CompareArgs& c) {
   if (c.dir.empty() && (c.dem_file.empty() || c.sh_file.empty()))
     throw InputError("compare: give the run directory DIR (with dem.nc and sh.nc), or both --dem FILE and --sh FILE");
-  if (!c.dir.empty() && !fs::is_directory(c.dir)) throw InputError(fmt::format("compare {}: not a directory", c.dir));
+  if (!c.dir.empty() && !fs::is_directory(c.dir))
+    throw InputError(fmt::format("compare {}: {}", c.dir, fs::exists(c.dir) ? "not a directory" : "no such directory"));
   const fs::path dir = c.dir.empty() ? fs::path(".") : fs::path(c.dir);
   const fs::path dem = c.dem_file.empty() ? dir / "dem.nc" : fs::path(c.dem_file);
   const fs::path sh = c.sh_file.empty() ? dir / "sh.nc" : fs::path(c.sh_file);
@@ -33,8 +34,13 @@ int run_compare(const CommonArgs& a, const CompareArgs& c) {
   } else {
     out = (c.dir.empty() ? (dem.has_parent_path() ? dem.parent_path() : fs::path(".")) : dir) / "compare.nc";
   }
-  for (const auto& f : {dem, sh})
+  for (const auto& f : {dem, sh}) {
     if (!fs::is_regular_file(f)) throw InputError(fmt::format("compare: {}: no such file", f.string()));
+    std::error_code ec;
+    if (fs::equivalent(f, out, ec))
+      throw InputError(fmt::format("compare --out {}: that is the input {}; give another file or directory",
+                                   out.string(), f.string()));
+  }
   if (!c.allow_running)
     for (const auto& f : {dem, sh}) require_finished_file(f, "compare --allow-running");
   const RunLock lock(out.has_parent_path() ? out.parent_path() : fs::path("."), "compare", "", "");

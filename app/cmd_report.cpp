@@ -30,6 +30,13 @@ int run_report(const CommonArgs& a) {
         fmt::format("report {}: no dem.nc, sh.nc or compare.nc in it (run `chuteflow paired CASE --out {}` "
                     "first, or give the directory of a run)",
                     o.out_dir.string(), o.out_dir.string()));
+  // What the report writes must be able to go where it goes, before anything is replaced.
+  if (fs::exists(o.out_dir / "report.html") && !fs::is_regular_file(o.out_dir / "report.html"))
+    throw InputError(
+        fmt::format("report {}: report.html is there but is not a file (move it away)", o.out_dir.string()));
+  if (fs::exists(o.out_dir / "figures") && !fs::is_directory(o.out_dir / "figures"))
+    throw InputError(
+        fmt::format("report {}: figures is there but is not a directory (move it away)", o.out_dir.string()));
   const RunLock lock(o.out_dir, "report", "", "");
   const int rc = run_report_script("report", o.out_dir, o.log, o.stop_requested);
   if (rc == exit_interrupted) return rc;

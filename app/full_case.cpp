@@ -87,6 +87,8 @@ Grid sh_grid(const FullCase& fc) {
 }
 
 std::vector<std::string> fragment_overrides(const std::string& file) {
+  if (std::filesystem::is_directory(file))
+    throw InputError(fmt::format("--with {}: is a directory; give a case fragment (a TOML file of sections)", file));
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("--with {}: cannot read the file", file));
   std::ostringstream text;

@@ -73,13 +73,13 @@ int main(int argc, char** argv) {
   CompareArgs compare_args;
   std::function<int()> action;
 
-  // A subcommand with CASE (or the positional named `positional`; none if null), --out, --set,
-  // -v, -q, whose action is `run`.
+  // A subcommand with CASE (or the positional named `positional`; none if null), --out (unless
+  // it writes nowhere or takes its directory as DIR), --set, -v, -q, whose action is `run`.
   auto add = [&](const char* name, const char* help, const char* positional, const char* positional_help,
-                 std::function<int()> run) {
+                 std::function<int()> run, bool out = true) {
     CLI::App* sub = app.add_subcommand(name, help);
     if (positional) sub->add_option(positional, args.case_path, positional_help);
-    sub->add_option("--out", args.out_dir, "output directory")->capture_default_str();
+    if (out) sub->add_option("--out", args.out_dir, "output directory")->capture_default_str();
     sub->add_option("--set", args.overrides, "override a case key, e.g. --set dem.time_step=2e-5 (repeatable)")
         ->type_name("KEY=VALUE")
         ->allow_extra_args(false);
@@ -98,8 +98,9 @@ int main(int argc, char** argv) {
     return sub;
   };
 
-  with(add("check", "validate a case and print what follows from it", "CASE", case_help,
-           [&] { return run_check(args); }));
+  with(add(
+      "check", "validate a case and print what follows from it", "CASE", case_help, [&] { return run_check(args); },
+      false));
 
   // Hidden (empty group): regenerates the key tables of docs/case-files.md (core/keys.hpp).
   std::string keys_file;
@@ -125,9 +126,10 @@ int main(int argc, char** argv) {
   compare->add_flag("--allow-running", compare_args.allow_running,
                     "accept inputs whose status is still \"running\" (a run in progress or killed)");
 
-  add("report", "write DIR/report.html and DIR/figures/ from the netCDF outputs", nullptr, nullptr, [&] {
-    return run_report(args);
-  })->add_option("DIR", args.out_dir, "run directory");
+  add(
+      "report", "write DIR/report.html and DIR/figures/ from the netCDF outputs", nullptr, nullptr,
+      [&] { return run_report(args); }, false)
+      ->add_option("DIR", args.out_dir, "run directory");
   auto* paired = with(add("paired", "run dem and sh on one case, then compare and report", "CASE", case_help,
                           [&] { return run_paired(args); }));
   paired->add_flag("--force", args.force, "redo finished parts");
@@ -164,6 +166,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // A first word that is no command: say so and list the commands (CLI11 would only say that
+    // a command is required).
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+      fmt::print(stderr, "error: unknown command '{}'; the commands are {} (chuteflow --help)\n", argv[1], names);
+      return exit_bad_input;
+    }
     app.exit(e);
     return exit_bad_input;
   }

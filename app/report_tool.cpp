@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <utility>
 #include <vector>
 
 #include "app/child.hpp"
@@ -40,8 +41,18 @@ void require_finished_file(const std::filesystem::path& file, std::string_view a
 
 void check_report_inputs(const std::filesystem::path& dir) {
   std::vector<std::filesystem::path> present;
-  for (const char* name : {"dem.nc", "sh.nc", "compare.nc"})
-    if (std::filesystem::is_regular_file(dir / name)) present.push_back(dir / name);
+  const std::pair<const char*, std::string_view> outputs[] = {
+      {"dem.nc", nc::title_dem}, {"sh.nc", nc::title_sh}, {"compare.nc", nc::title_compare}};
+  for (const auto& [name, title] : outputs) {
+    const auto f = dir / name;
+    if (!std::filesystem::is_regular_file(f)) continue;
+    present.push_back(f);
+    // A file under another's name (dem.nc and sh.nc swapped): the sections would misread it.
+    const std::string held = nc::Reader(f).att_text(nc::att_title);
+    if (!held.empty() && held != title)
+      throw InputError(
+          fmt::format("{}: it holds \"{}\", not \"{}\"; give each file its own name", f.string(), held, title));
+  }
   for (const auto& f : present) require_finished_file(f);
   const auto dem = dir / "dem.nc", sh = dir / "sh.nc";
   if (!std::filesystem::is_regular_file(dem) || !std::filesystem::is_regular_file(sh)) return;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "app/full_case.hpp"
 #include "core/netcdf.hpp"
@@ -46,14 +45,6 @@ bool value_equal(const TomlValue& a, const TomlValue& b) {
   return a == b;
 }
 
-std::string show(const TomlValue& v) {
-  std::ostringstream os;
-  os << toml::format(v, 0, 15);
-  std::string s = os.str();
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
 const TomlValue* find(const TomlValue& t, const std::string& k) {
   if (!t.is_table()) return nullptr;
   const auto it = t.as_table().find(k);
@@ -78,19 +69,20 @@ std::string section_difference(const std::string& name, const TomlValue* stored,
     const TomlTable b = without_ignored(*resolved, name, rule);
     for (const auto& [k, v] : b) {
       const auto it = a.find(k);
-      if (it == a.end()) return fmt::format("{}.{} = {} (not in the output)", name, k, show(v));
+      if (it == a.end()) return fmt::format("{}.{} = {} (not in the output)", name, k, toml_text(v));
       if (!value_equal(it->second, v))
-        return fmt::format("{}.{} = {} (the output has {})", name, k, show(v), show(it->second));
+        return fmt::format("{}.{} = {} (the output has {})", name, k, toml_text(v), toml_text(it->second));
     }
     for (const auto& [k, v] : a)
-      if (!b.count(k)) return fmt::format("{}.{} = {} in the output, not in the case", name, k, show(v));
+      if (!b.count(k)) return fmt::format("{}.{} = {} in the output, not in the case", name, k, toml_text(v));
     return "";
   }
   if (raw && raw->is_table()) {  // a section this binary does not resolve: the keys given
     for (const auto& [k, v] : without_ignored(*raw, name, rule)) {
       const TomlValue* s = stored ? find(*stored, k) : nullptr;
-      if (!s) return fmt::format("{}.{} = {} (not in the output)", name, k, show(v));
-      if (!value_equal(*s, v)) return fmt::format("{}.{} = {} (the output has {})", name, k, show(v), show(*s));
+      if (!s) return fmt::format("{}.{} = {} (not in the output)", name, k, toml_text(v));
+      if (!value_equal(*s, v))
+        return fmt::format("{}.{} = {} (the output has {})", name, k, toml_text(v), toml_text(*s));
     }
   }
   return "";
@@ -109,9 +101,9 @@ StampRule stamp_rule(Output o) {
   return r;
 }
 
-TomlValue parse_stamp(std::string_view toml_text) {
+TomlValue parse_stamp(std::string_view text) {
   try {
-    return parse_toml(toml_text, "case attribute");  // nesting bounded before the parser recurses
+    return parse_toml(text, "case attribute");  // nesting bounded before the parser recurses
   } catch (const std::exception&) {
     return TomlValue(TomlTable{});
   }
@@ -123,7 +115,7 @@ std::string stamp_difference(const TomlValue& stored, const TomlValue& current_r
   const TomlTable top_a = without_ignored(stored, "", rule), top_b = without_ignored(current_resolved, "", rule);
   for (const auto& [k, v] : top_b)
     if (!v.is_table() && (!top_a.count(k) || !value_equal(top_a.at(k), v)))
-      return fmt::format("{} = {} differs", k, show(v));
+      return fmt::format("{} = {} differs", k, toml_text(v));
   for (const auto& [k, v] : top_a)
     if (!v.is_table() && !top_b.count(k)) return fmt::format("{} is in the output, not in the case", k);
   // Sections: the union of those in the output, the resolved case and the raw case.

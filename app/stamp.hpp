@@ -28,7 +28,7 @@ struct StampRule {
 StampRule stamp_rule(Output o);
 
 // Parse a stored `case` attribute; an unparsable text parses to an empty table.
-TomlValue parse_stamp(std::string_view toml_text);
+TomlValue parse_stamp(std::string_view text);
 
 // True when `stored` (the case in an output) matches the current case. `current_resolved` is
 // the current resolved case; `current_raw` the case as given, used for sections this binary

@@ -76,7 +76,10 @@ Sweep parse_sweep(std::string_view text, const fs::path& source) {
   for (const auto& [k, v] : root.as_table())
     if (k != "base" && k != "sweep" && k != "set")
       fail(source,
-           fmt::format("unknown key '{}'; a sweep file has base, [sweep] (mode, [sweep.parameters]), [set]", k));
+           fmt::format("unknown key '{}'; a sweep file has base, [sweep] (mode, [sweep.parameters]), [set]{}", k,
+                       root.contains("sweep") ? ""
+                                              : " (this looks like a case file: run it with `chuteflow "
+                                                "paired CASE`, or name it as the sweep's base)"));
   if (root.contains("base")) {
     if (!root.at("base").is_string()) fail(source, "base: expected a string, the path of a case file");
     fs::path b = root.at("base").as_string().str;
@@ -103,6 +106,13 @@ Sweep parse_sweep(std::string_view text, const fs::path& source) {
     if (!v.is_array())
       fail(source, fmt::format("sweep.parameters.\"{}\" = {}: expected a list of values", k, toml_text(v)));
     if (v.as_array().empty()) fail(source, fmt::format("sweep.parameters.\"{}\" is an empty list", k));
+    std::vector<std::string> seen;
+    for (const auto& x : v.as_array()) {
+      std::string t = toml_text(x);
+      if (std::find(seen.begin(), seen.end(), t) != seen.end())
+        fail(source, fmt::format("sweep.parameters.\"{}\" lists {} twice: each value is one run", k, t));
+      seen.push_back(std::move(t));
+    }
     s.keys.push_back(k);
     sizes.push_back(v.as_array().size());
   }
@@ -142,6 +152,15 @@ Sweep read_sweep_file(const fs::path& path) {
 }
 
 void validate_sweep(const Sweep& s, const std::vector<std::string>& cli_overrides) {
+  for (const auto& o : cli_overrides) {
+    const std::string key = override_key(o);
+    if (std::find(s.keys.begin(), s.keys.end(), key) != s.keys.end())
+      throw InputError(
+          fmt::format("{}: --set {}: the sweep varies {} ([sweep.parameters]); a --set would give every "
+                      "run the same value under its swept name. Drop the --set, or the key from the "
+                      "sweep file",
+                      s.source.string(), o, key));
+  }
   for (const auto& run : s.runs) {
     std::vector<std::string> ov = run.overrides;
     ov.insert(ov.end(), cli_overrides.begin(), cli_overrides.end());

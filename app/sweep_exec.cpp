@@ -34,6 +34,22 @@ long requested_dem_threads(const Sweep& s, const std::vector<std::string>& cli) 
   return n;
 }
 
+// Runs that differ only in keys the settling does not read (the dam, the SH, the output: a sweep
+// over dam.height) settle the same cap. A run about to start without a settled.nc gets a
+// finished sibling's (hard-linked, else copied); its DEM reuses it only if the settled key
+// stored in it is its own (dem/run.cpp), and settles anew otherwise, writing its own file.
+void share_settled_cap(const Sweep& s, const fs::path& dir, const fs::path& run_dir) {
+  if (fs::exists(run_dir / "settled.nc")) return;
+  for (const auto& other : s.runs) {
+    const fs::path cap = dir / other.name / "settled.nc";
+    if (dir / other.name == run_dir || !fs::is_regular_file(cap)) continue;
+    std::error_code ec;
+    fs::create_hard_link(cap, run_dir / "settled.nc", ec);
+    if (ec) fs::copy_file(cap, run_dir / "settled.nc", ec);
+    if (!ec) return;
+  }
+}
+
 // The lines of a log tail joined with " / ", without the indentation.
 std::string one_line(const std::string& tail) {
   std::string out, line;
@@ -124,6 +140,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
       const SweepRun& run = s.runs[todo[next++]];
       const fs::path rd = dir / run.name;
       fs::create_directories(rd);
+      share_settled_cap(s, dir, rd);
       running.push_back(spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force), rd / "paired.log"));
     }
     poll_children(running);

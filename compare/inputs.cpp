@@ -77,6 +77,7 @@ Input open_input(const std::filesystem::path& path, const std::vector<std::strin
   in.mass_retained = f.get_double(retained->name);
   in.front_s = f.get_double(front->name);
   in.at_rest = f.att_text(nc::att_stop_reason) == nc::stop_at_rest;
+  in.interrupted = f.status() == nc::status_interrupted;
   if (in.time.empty()) throw InputError(fmt::format("{}: no time records", path.string()));
   if (!std::is_sorted(in.time.begin(), in.time.end()))
     throw InputError(fmt::format("{}: time is not increasing", path.string()));

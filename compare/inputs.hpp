@@ -51,7 +51,8 @@ struct DemInput {
   Case kase;
   std::vector<double> time, mass, radius, mass_retained, front_s;
   std::size_t particles = 0;
-  bool at_rest = false;  // the run ended at rest (global attribute stop_reason): held beyond its end
+  bool at_rest = false;      // the run ended at rest (global attribute stop_reason): held beyond its end
+  bool interrupted = false;  // stopped before its end (status "interrupted"): a part of the run
 };
 DemInput open_dem(const std::filesystem::path& path, const std::vector<std::string>& overrides);
 // Active particles of record `k` in the chute frame, with mass, radius and base forces.
@@ -63,7 +64,8 @@ struct ShInput {
   Grid grid;
   std::vector<double> time, mass_retained, front_s;
   std::vector<std::uint8_t> solid;
-  bool at_rest = false;  // as DemInput::at_rest
+  bool at_rest = false;      // as DemInput::at_rest
+  bool interrupted = false;  // as DemInput::interrupted
 };
 // The grid is the file's s, y; InputError unless they are the cell centres of `make_grid`
 // over the chute of `expected` (the DEM's case).

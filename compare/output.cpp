@@ -115,7 +115,7 @@ void define_output(nc::Writer& w, const Case& c, const Grid& g, const Chute& chu
   const int bi = w.var(nc::VarSpec{breakdown_indicator_fraction, {}, true, true});
   w.att(bi, "comment", fmt::format("indicator order: {}", flag_meanings()));
   for (const nc::Var* v : {&profile_u, &profile_density, &profile_n}) w.var(nc::VarSpec{*v, {}, true, true});
-  w.standard_attributes(c, "chuteflow comparison: DEM coarse-grained onto the Savage-Hutter grid");
+  w.standard_attributes(c, nc::title_compare);
   w.end_define();
   put_grid_coordinates(w, g, chute);
   if (!stations.empty()) w.put(w.id(compare_nc::station_s.name), stations.data());

@@ -155,6 +155,11 @@ void run(const std::filesystem::path& dem_nc, const std::filesystem::path& sh_nc
   const Settings s = read_settings(kase);  // records [compare] in the resolved case
   set_threads(s.threads);
   const TimeMatch tm = match_times(dem.time, sh.time, dn, sn, record_time_tolerance(dem_nc), dem.at_rest, sh.at_rest);
+  if (dem.interrupted || sh.interrupted)
+    o.log.warn(
+        "compare: {} was interrupted at t = {:.3f} s of output.end_time = {} s: the comparison covers that "
+        "part only (continue the run: `chuteflow paired` again, or `chuteflow dem --resume`)",
+        dem.interrupted ? dn : sn, dem.interrupted ? dem.time.back() : sh.time.back(), kase.output.end_time);
   if (dem.at_rest && tm.times.back() > dem.time.back())
     o.log.info("compare: the DEM came to rest at t = {:.3f} s; held at its last record to t = {:.3f} s",
                dem.time.back(), tm.times.back());

@@ -35,12 +35,26 @@ ProfileDefaults table1_defaults(double inclination_deg) {
 
 namespace {
 
+std::string_view trimmed(std::string_view t) {
+  const auto a = t.find_first_not_of(" \t");
+  if (a == std::string_view::npos) return {};
+  return t.substr(a, t.find_last_not_of(" \t") - a + 1);
+}
+
+}  // namespace
+
+std::string override_key(std::string_view assignment) {
+  return std::string(trimmed(assignment.substr(0, assignment.find('='))));
+}
+
+namespace {
+
 void apply_override(Case& c, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
+  const std::string key = override_key(assignment);
+  if (eq == std::string::npos || key.empty())
     throw InputError(fmt::format("--set '{}': expected key=value, e.g. --set dem.time_step=2e-5", assignment));
-  const std::string key = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
+  const std::string text(trimmed(std::string_view(assignment).substr(eq + 1)));
   if (assignment.find_first_of("\n\r") != std::string::npos)
     throw InputError(fmt::format("--set {}: the value holds a line break; a --set value is one line", key));
   if (toml_nesting(text) > max_toml_nesting)
@@ -189,11 +203,14 @@ Case read_case(TomlValue raw, std::string source, const std::vector<std::string>
   static const std::vector<std::string> sections = {"chute",  "release", "dam", "material",
                                                     "output", "dem",     "sh",  "compare"};
   for (const auto& [k, v] : c.raw.as_table()) {
-    if (v.is_table() && std::find(sections.begin(), sections.end(), k) == sections.end())
+    if (v.is_table() && std::find(sections.begin(), sections.end(), k) == sections.end()) {
+      const auto set = std::find_if(c.overridden.begin(), c.overridden.end(),
+                                    [&](const std::string& o) { return o.rfind(k + ".", 0) == 0; });
       throw InputError(
           fmt::format("{}: unknown section [{}]; sections are [chute], [release], [dam], [material], "
                       "[output], [dem], [sh], [compare]",
-                      c.source, k));
+                      set != c.overridden.end() ? fmt::format("--set {} (case {})", *set, c.source) : c.source, k));
+    }
   }
   // Each section's keys read and checked, then anything else in it refused (SectionReader::finish).
   auto section = [&c](const KeyTable& keys, void (*read)(Case&, SectionReader&)) {
@@ -208,6 +225,13 @@ Case read_case(TomlValue raw, std::string source, const std::vector<std::string>
   if (c.dam.present) section(case_keys::dam, read_dam);
   section(case_keys::material, read_material);
   section(case_keys::output, read_output);
+  // A cap that holds no grain (release.particles = 0 fills it; a given count needs one to fit).
+  if (c.release.kind == ReleaseKind::cap && (c.cap.radius < 0.55 * c.material.diameter_max ||
+                                             (c.release.particles == 0 && released_particle_estimate(c) < 1.0)))
+    throw InputError(
+        fmt::format("{}: release.cap_radius = {} m holds no grain of material.diameter_min .. "
+                    "diameter_max = {} .. {} m: give a larger cap or smaller grains",
+                    c.source, c.cap.radius, c.material.diameter_min, c.material.diameter_max));
   return c;
 }
 

@@ -75,6 +75,9 @@ struct Case {
 // Parse from a file or from text; apply `key=value` overrides; read and validate the common
 // sections. Throws InputError naming the file and the key.
 Case read_case_file(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+// The key of a --set assignment "key=value" (blanks around it dropped, as TOML allows them
+// around '='); the whole text when it has no '='.
+std::string override_key(std::string_view assignment);
 Case read_case_text(std::string_view text, std::string source, const std::vector<std::string>& overrides = {});
 // The embedded default case (cases/chiou40_P1_h80.toml).
 Case default_case(const std::vector<std::string>& overrides = {});

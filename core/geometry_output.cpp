@@ -42,7 +42,7 @@ void write_geometry(const Case& c, const Grid& grid, const std::filesystem::path
   const int vmask = w.var(nc::VarSpec{grid_nc::dam_mask, {}, true});
   w.att(vmask, "flag_values", "0, 1");
   w.att(vmask, "flag_meanings", "open dam");
-  w.standard_attributes(c, "chuteflow chute geometry");
+  w.standard_attributes(c, nc::title_geometry);
   w.att("inclination_deg", c.chute.inclination_deg);
   w.att("transition_radius", chute.radius());
   w.end_define();

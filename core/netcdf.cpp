@@ -76,6 +76,10 @@ VarSpec::VarSpec(const Var& v, std::vector<std::size_t> chunks_, bool deflate_, 
 void small_chunk_cache() { nc_set_chunk_cache(4u << 20, 31, 0.75f); }
 
 Writer::Writer(std::filesystem::path final_path) : final_(std::move(final_path)) {
+  // Found now, not when the finished file is renamed into place at the end of a run.
+  if (std::filesystem::is_directory(final_))
+    throw InputError(
+        fmt::format("{}: is a directory; the output file goes there (move the directory away)", final_.string()));
   if (final_.has_parent_path()) std::filesystem::create_directories(final_.parent_path());
   temp_ = temporary_name(final_);
   small_chunk_cache();
@@ -184,7 +188,7 @@ void Writer::att(std::string_view name, long long value) {
 
 void Writer::standard_attributes(const Case& c, std::string_view title) {
   att("Conventions", "CF-1.10");
-  att("title", title);
+  att(att_title, title);
   att("institution", "chuteflow");
   att("source", CHUTEFLOW_VERSION_TEXT);
   att("case_name", c.name);
@@ -265,8 +269,9 @@ void Writer::commit(std::string_view status) {
   std::filesystem::rename(temp_, final_, ec);
   committed_ = true;
   if (ec) {
+    const std::string why = ec.message();
     std::filesystem::remove(temp_, ec);
-    throw RunError(fmt::format("{}: cannot rename the finished file into place: {}", final_.string(), ec.message()));
+    throw RunError(fmt::format("{}: cannot rename the finished file into place: {}", final_.string(), why));
   }
 }
 

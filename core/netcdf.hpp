@@ -67,6 +67,13 @@ struct VarSpec {
 
 // Global attribute of every output file: the resolved case text of the run (standard_attributes).
 inline constexpr std::string_view att_case = "case";
+// Global attribute `title` of each output (standard_attributes): what the file holds, by which
+// `chuteflow report` refuses a file under another's name.
+inline constexpr std::string_view att_title = "title", title_dem = "chuteflow DEM simulation",
+                                  title_sh = "chuteflow Savage-Hutter simulation",
+                                  title_compare =
+                                      "chuteflow comparison: DEM coarse-grained onto the Savage-Hutter grid",
+                                  title_geometry = "chuteflow chute geometry";
 // Global attribute `status` of every output file: "running" while the run still writes it
 // (it may be committed at checkpoints), "complete" or "interrupted" once it has stopped.
 inline constexpr std::string_view att_status = "status", status_running = "running", status_complete = "complete",

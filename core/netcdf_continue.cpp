@@ -164,7 +164,10 @@ int bring_up_to_date(int src, int dst, const std::vector<std::size_t>& written_f
 Writer::Writer(std::filesystem::path final_path, Append) : final_(std::move(final_path)) {
   if (!fs::exists(final_)) throw InputError(fmt::format("{}: no such file to continue", final_.string()));
   if (const std::string e = copy_and_open(); !e.empty())
-    throw InputError(fmt::format("{}: cannot continue the file: {}", final_.string(), e));
+    throw InputError(
+        fmt::format("{}: cannot continue the file: {} (a damaged file cannot be continued: start the "
+                    "run over, with `chuteflow paired --force` or `chuteflow dem` without --resume)",
+                    final_.string(), e));
 }
 
 void Writer::touch(int varid, std::size_t from) {

@@ -132,9 +132,7 @@ void SectionReader::record(std::string_view key, TomlValue value) {
 std::string SectionReader::value_text(std::string_view key) const {
   const TomlValue* v = find(key);
   if (!v) return "(missing)";
-  std::ostringstream os;
-  os << *v;
-  return os.str();
+  return toml_text(*v);  // one line, arrays and tables too
 }
 
 void SectionReader::fail(std::string_view key, std::string_view message) const {

@@ -69,7 +69,7 @@ DemOutput open_output(const std::filesystem::path& path, const Case& c, const Sy
   for (const nc::Var* v : {&dem_nc::kinetic_energy, &dem_nc::mass_on_chute, &dem_nc::mass_retained, &dem_nc::front_s,
                            &dem_nc::dam_force_s, &dem_nc::dam_force_y, &dem_nc::dam_force_n})
     w.var(nc::VarSpec{*v});
-  w.standard_attributes(c, "chuteflow DEM simulation");
+  w.standard_attributes(c, nc::title_dem);
   w.att("featureType", "trajectory");
   w.att(dem_nc::att_time_step, s.model.dt);
   w.att("particle_count", static_cast<long long>(n));

@@ -163,6 +163,18 @@ void read_particles_file(const std::filesystem::path& file, double density, Part
     }
 }
 
+void require_on_chute(const std::filesystem::path& file, const Particles& p, const Chute& chute) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const ChutePoint c = chute.to_chute(to_vec3(p.position[i]));
+    if (off_chute(chute, c, p.radius[i]))
+      throw InputError(
+          fmt::format("{}: the particle of data line {} (header and comments not counted) lies off the "
+                      "chute, at s = {:.4g} m, y = {:.4g} m, n = {:.4g} m (the chute: s up to {:.4g} m, "
+                      "|y| <= {:.4g} m, n above the bed; the file is in the lab frame)",
+                      file.string(), i + 1, c.s, c.y, c.n, chute.length(), 0.5 * chute.width()));
+  }
+}
+
 double insert_in_cap(const Case& c, const Chute& chute, long count, Particles& p) {
   const MaterialParams& m = c.material;
   const double R = c.cap.radius;

@@ -43,6 +43,7 @@ std::optional<std::string> release(const Case& c, const Settings& st, const Chut
                                    const RunOptions& o) {
   if (c.release.kind == ReleaseKind::particles) {
     read_particles_file(c.release.particles_file, c.material.density, s.p);
+    require_on_chute(c.release.particles_file, s.p, chute);
     return fmt::format("{} particles from {}", s.p.size(), c.release.particles_file.string());
   }
   const auto cache = o.out_dir / "settled.nc";
@@ -98,6 +99,11 @@ StateInfo resume(const Case& c, const Chute& chute, System& s, const RunOptions&
         fmt::format("--resume: {} was written for another case (only output.end_time, "
                     "checkpoint_interval, vtk and dem.threads may change on resume)",
                     ckpt_path.string()));
+  if (c.output.end_time < s.time)
+    throw InputError(
+        fmt::format("--resume: output.end_time = {} s is before the checkpoint's t = {:.4f} s ({}); a "
+                    "resumed run goes on from there: give a later end time",
+                    c.output.end_time, s.time, ckpt_path.string()));
   o.log.info("dem: resuming from {} at t = {:.4f} s", ckpt_path.string(), s.time);
   return info;
 }
@@ -213,10 +219,9 @@ bool run(const Case& c, const Settings& st, const RunOptions& o) {
   } catch (const RunError& e) {
     out.writer->commit(nc::status_interrupted);
     write_state(o.out_dir / "failed_state.nc", c, s, info, "chuteflow DEM state at the failure");
-    throw RunError(
-        fmt::format("{}; {} keeps the records so far, {} the last checkpoint, failed_state.nc the "
-                    "state at the failure",
-                    e.what(), dem_path.string(), ckpt_path.string()));
+    throw RunError(fmt::format("{}; {} keeps the records so far, {} the last checkpoint, {} the state at the failure",
+                               e.what(), dem_path.string(), ckpt_path.string(),
+                               (o.out_dir / "failed_state.nc").string()));
   }
   checkpoint(out, false, nc::status_complete);
   const double wall = seconds_since(wall0);

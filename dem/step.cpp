@@ -422,10 +422,7 @@ long remove_outflow(System& s) {
 #pragma omp parallel for schedule(static) reduction(+ : leaving) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.active[i]) continue;
-    const ChutePoint c = ch.to_chute(to_vec3(p.position[i]));
-    const bool past_end = c.s > ch.length() + p.radius[i];
-    const bool fell_off = c.n < -0.05 || std::abs(c.y) > 0.5 * ch.width() + 0.05;
-    if (past_end || fell_off) {
+    if (off_chute(ch, ch.to_chute(to_vec3(p.position[i])), p.radius[i])) {
       p.active[i] = 2;  // leaving: removed below, in index order
       ++leaving;
     }

@@ -5,6 +5,8 @@
 //   rows, half kick, rotation resistance.
 // The passes are free functions over the structure of arrays, parallel over particles; the
 // kernels below are the same physics one at a time, for the tests.
+#include <cmath>
+
 #include "dem/system.hpp"
 
 namespace cf::dem {
@@ -15,6 +17,11 @@ void compute_forces(System& s);
 void kick_rotate(Particles& p, const Model& m);
 // Removes active particles past the chute end or fallen off it; returns the count removed.
 long remove_outflow(System& s);
+// Whether a sphere of `radius` at chute coordinates c is past the chute's end or off it (5 cm
+// below the bed or beside it): what remove_outflow removes.
+inline bool off_chute(const Chute& ch, const ChutePoint& c, double radius) {
+  return c.s > ch.length() + radius || c.n < -0.05 || std::abs(c.y) > 0.5 * ch.width() + 0.05;
+}
 
 // The largest radius of an active particle.
 double max_radius(const Particles& p);

@@ -40,7 +40,7 @@ std::unique_ptr<Output> open_output(const Case& c, const Settings& st, const Mod
   w.att(vsolid, "flag_values", "0, 1");
   w.att(vsolid, "flag_meanings", "open solid");
   w.att(out->h, "coordinates", "X Z");
-  w.standard_attributes(c, "chuteflow Savage-Hutter simulation");
+  w.standard_attributes(c, nc::title_sh);
   w.att("scheme", scheme_name(st.scheme));
   w.att("area_element", "dA = ds dy on the reference surface (thin-layer approximation, also on the transition)");
   w.att("bulk_density", m.p.bulk_density);

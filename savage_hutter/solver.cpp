@@ -73,16 +73,22 @@ void set_cap(Solver& S, double cap_position, double volume) {
   }
   set_state(S, cap);
   const double v = volume > 0 ? total_volume(S) : 0.0;
-  if (v <= 0.0) throw InputError(fmt::format("the cap (radius {} m) does not cover any cell of the grid", radius));
+  if (v <= 0.0)
+    throw InputError(
+        fmt::format("the released bulk volume ({:.3g} m3, a half-sphere of radius {:.4g} m) covers no "
+                    "cell of the SH grid of {:.4g} m x {:.4g} m cells: more sh.cells_s and sh.cells_y, "
+                    "or more material (release.cap_radius, release.particles)",
+                    volume, radius, g.ds, g.dy));
   for (std::size_t k = 0; k < S.model.cells(); ++k) S.w.h()[k] *= volume / v;
 }
 
 void set_from_file(Solver& S, const std::filesystem::path& file) {
   const Grid& g = S.model.grid;
-  nc::Reader r(file);
   auto fail = [&](const std::string& why) {
     throw InputError(fmt::format("sh.initial_file = '{}': {}", file.string(), why));
   };
+  if (!std::filesystem::is_regular_file(file)) fail(std::filesystem::exists(file) ? "not a file" : "no such file");
+  nc::Reader r(file);
   for (const char* name : {"s", "y", "h"})
     if (!r.has_var(name)) fail(fmt::format("missing variable '{}' (needs h(y, s) with coordinates s, y)", name));
   const auto s = r.get_double("s"), y = r.get_double("y");

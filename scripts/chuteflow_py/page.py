@@ -21,9 +21,21 @@ def write_html(path, title, body, generator="chuteflow"):
     """Writes the page atomically; `generator` (the chuteflow that ran the script, its --version
     text) goes into <meta name='generator'>, by which `paired` knows whether a finished report
     is of this version."""
+    text = (f"<!DOCTYPE html><html><head><meta charset='utf-8'>"
+            f"<meta name='generator' content='{html.escape(generator, quote=True)}'><title>{html.escape(title)}</title>"
+            f"<style>{CSS}</style></head><body>{body}</body></html>\n")
+    write_atomic(path, text.encode("utf-8"))
+
+
+def write_atomic(path, data):
+    """Write bytes to path through a temporary file renamed into place; on failure the temporary
+    file is removed and path is left as it was."""
     tmp = path + f".tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(f"<!DOCTYPE html><html><head><meta charset='utf-8'>"
-                f"<meta name='generator' content='{html.escape(generator, quote=True)}'><title>{html.escape(title)}</title>"
-                f"<style>{CSS}</style></head><body>{body}</body></html>\n")
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.lexists(tmp) and not os.path.isdir(tmp):
+            os.remove(tmp)
+        raise

@@ -535,7 +535,11 @@ def report(d, quiet, generator="chuteflow"):
         body.append(f"<section id='s{k + 1}'><h2>{k + 1}. {title}</h2>\n{content}</section>")
         if not quiet:
             print(f"report: section {k + 1}/{len(SECTIONS)} {title}", file=sys.stderr)
-    write_html(os.path.join(d, "report.html"), "chuteflow report", "\n".join(body), generator)
+    try:
+        write_html(os.path.join(d, "report.html"), "chuteflow report", "\n".join(body), generator)
+    except OSError as e:
+        print(f"error: cannot write {os.path.join(d, 'report.html')}: {e.strerror or e}", file=sys.stderr)
+        return 3
     return 0
 
 

@@ -103,7 +103,7 @@ def write(d, args):
 
     if "sh.nc" not in args.without:
         with Dataset(os.path.join(d, "sh.nc"), "w") as ds:
-            attrs(ds, "chuteflow Savage-Hutter", end)
+            attrs(ds, "chuteflow Savage-Hutter simulation", end)
             ds.createDimension("time", None), ds.createDimension("y", ny), ds.createDimension("s", ns)
             var(ds, "time", ("time",), "s", "time")[:] = times
             var(ds, "s", ("s",), "m", "distance along the chute")[:] = s
@@ -132,7 +132,7 @@ def write(d, args):
     if "dem.nc" not in args.without:
         npart = 200
         with Dataset(os.path.join(d, "dem.nc"), "w") as ds:
-            attrs(ds, "chuteflow DEM", end)
+            attrs(ds, "chuteflow DEM simulation", end)
             ds.time_step = 3.16e-5
             ds.particle_count = npart
             ds.createDimension("time", None), ds.createDimension("particle", npart)
@@ -160,7 +160,7 @@ def write(d, args):
         stations = np.array([0.5, 0.64, 1.2])
         layers = (np.arange(8) + 0.5) * 0.005
         with Dataset(os.path.join(d, "compare.nc"), "w") as ds:
-            attrs(ds, "chuteflow comparison", end)
+            attrs(ds, "chuteflow comparison: DEM coarse-grained onto the Savage-Hutter grid", end)
             for k, v in (("runout_dem", 1.76), ("runout_sh", 1.70), ("deposit_jaccard", 0.8),
                          ("protected_area_dem", 0.21), ("protected_area_sh", 0.18), ("dam_shadow_area", 0.048),
                          ("final_time", end), ("runout_dem_p99", 1.71), ("dem_particles_at_rest", 150.0),

@@ -87,3 +87,70 @@ TEST(Cli, GeometryWritesAFileNcdumpReads) {
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++files;
   EXPECT_EQ(files, 1);
 }
+
+// What a careless user types (found by trying): each refused with exit 2 and a message naming
+// the option, the file or the key, before anything is run or written.
+TEST(Cli, CarelessInputIsRefusedBeforeAnythingIsWritten) {
+  const TempDir d("careless");
+  auto write = [&](const std::string& name, const std::string& text) {
+    FILE* f = fopen((d / name).c_str(), "w");
+    fputs(text.c_str(), f);
+    fclose(f);
+    return (d / name).string();
+  };
+  auto refused = [&](const std::string& args, const std::string& said) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(said), std::string::npos) << args << "\n" << r.out;
+    return r;
+  };
+  // A word that is no command: the commands listed.
+  refused("frobnicate", "unknown command 'frobnicate'; the commands are check");
+  // --set: blanks around '=' are TOML's and accepted; a new section is blamed on the --set; a
+  // value is quoted on one line.
+  EXPECT_EQ(run("check --set ' material.restitution = 0.5 '").code, 0);
+  refused("check --set foo.bar=1", "--set foo.bar (case");
+  const Result arr = refused("check --set 'chute.inclination_deg=[40, 41]'", "= [40, 41]:");
+  EXPECT_EQ(arr.out.find("[\n"), std::string::npos) << arr.out;
+  // Options that would be ignored, a fragment that is a directory.
+  refused("check --out " + d.string(), "--out");
+  refused("report " + d.string() + " --out " + d.string(), "--out");
+  refused("check --with " + d.string(), "is a directory");
+  // A cap that holds no grain; a particles file that is not there.
+  refused("check --set release.cap_radius=0.003", "release.cap_radius = 0.003 m holds no grain");
+  refused("check --set material.diameter_min=0.5 --set material.diameter_max=0.5", "holds no grain");
+  refused("check --set release.kind=particles --set release.particles_file=" + d.string() + "/none.csv", "none.csv");
+  // A particle 100 m downstream, past the chute's end, where the first step would remove it.
+  const std::string far = write("far.csv",
+                                "x,y,z,vx,vy,vz,wx,wy,wz,diameter\n0.3,0,0.01,0,0,0,0,0,0,0.005\n"
+                                "100,0,-5,0,0,0,0,0,0,0.005\n");
+  refused("check --set release.kind=particles --set release.particles_file=" + far,
+          "the particle of data line 2 (header and comments not counted) lies off the chute");
+  // compare writing over its input; a directory that is not there.
+  const std::string a = write("a.nc", "x"), b = write("b.nc", "y");
+  refused("compare --dem " + a + " --sh " + b + " --out " + a, "that is the input");
+  EXPECT_EQ(cf::test::read_text(a), "x");
+  refused("compare " + d.string() + "/none", "no such directory");
+  // --resume where there is no run: nothing created.
+  refused("dem --resume --out " + d.string() + "/none -q", "no such directory");
+  EXPECT_FALSE(fs::exists(d / "none"));
+  // An output file's place taken by a directory: refused at the start, not at the end of the run.
+  fs::create_directories(d / "g" / "geometry.nc");
+  refused("geometry --out " + d.string() + "/g -q", "is a directory");
+  // The report's own files taken by a directory and a file: the run's files untouched.
+  write("sh.nc", "z");
+  fs::create_directories(d / "report.html");
+  refused("report -q " + d.string(), "report.html is there but is not a file");
+  fs::remove(d / "report.html");
+  write("figures", "f");
+  refused("report -q " + d.string(), "figures is there but is not a directory");
+  EXPECT_FALSE(fs::exists(d / "report.html"));
+  // A sweep: a swept key also given with --set (every run would be mislabelled), a value twice.
+  const std::string sw =
+      write("s.toml", "[sweep]\nmode = \"product\"\n[sweep.parameters]\n\"dam.height\" = [0.04, 0.08]\n");
+  refused("sweep " + sw + " --out " + d.string() + "/sw --set dam.height=0.02", "the sweep varies dam.height");
+  const std::string twice =
+      write("t.toml", "[sweep]\nmode = \"product\"\n[sweep.parameters]\n\"dam.height\" = [0.04, 0.04]\n");
+  refused("sweep " + twice + " --out " + d.string() + "/sw", "lists 0.04 twice");
+  EXPECT_FALSE(fs::exists(d / "sw" / "01_dam.height=0.04"));
+}

@@ -127,3 +127,25 @@ TEST(PairedCli, BadInputExitsWith2) {
   }
   fs::remove_all(d);
 }
+
+// A sweep over a key the settling does not read (the dam) settles the cap once: the second run
+// is given the first run's settled.nc and its DEM reuses it (the same settling note, wall time
+// included, in both dem.nc). Over a key it reads (the stiffness) the second run settles anew.
+TEST(PairedCli, ASweepOverTheDamSettlesTheCapOnce) {
+  const fs::path d = fresh_dir("sweep_settle");
+  write(d / "dam.toml", "[sweep]\n[sweep.parameters]\n\"dam.height\" = [0.04, 0.08]\n");
+  Result r = run("sweep " + (d / "dam.toml").string() + " --jobs 1 -q --out " + (d / "dam").string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path a = d / "dam" / "01_dam.height=0.04", b = d / "dam" / "02_dam.height=0.08";
+  EXPECT_TRUE(fs::equivalent(a / "settled.nc", b / "settled.nc"));
+  const std::string note = cf::nc::Reader(a / "dem.nc").att_text("release");
+  EXPECT_NE(note.find("wall time"), std::string::npos) << note;
+  EXPECT_EQ(cf::nc::Reader(b / "dem.nc").att_text("release"), note);
+  write(d / "k.toml", "[sweep]\n[sweep.parameters]\n\"dem.normal_stiffness\" = [1200.0, 2400.0]\n");
+  r = run("sweep " + (d / "k.toml").string() + " --jobs 1 -q --out " + (d / "k").string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path c = d / "k" / "01_dem.normal_stiffness=1200.0", e = d / "k" / "02_dem.normal_stiffness=2400.0";
+  EXPECT_FALSE(fs::equivalent(c / "settled.nc", e / "settled.nc"));
+  EXPECT_NE(cf::nc::Reader(e / "dem.nc").att_text("release"), cf::nc::Reader(c / "dem.nc").att_text("release"));
+  fs::remove_all(d);
+}

@@ -86,6 +86,17 @@ TEST(Report, MissingFilesAndVariablesGiveSectionsThatSaySo) {
   EXPECT_NE(r.out.find(e.string()), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("no dem.nc, sh.nc or compare.nc"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(e / "report.html"));
+  // dem.nc and sh.nc swapped: each file's title says what it holds; exit 2, nothing written.
+  const fs::path w = d / "swapped";
+  fs::create_directories(w);
+  fs::copy_file(d / "sh.nc", w / "dem.nc");
+  fs::copy_file(d / "compare.nc", w / "compare.nc");
+  r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + w.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("holds \"chuteflow Savage-Hutter simulation\", not \"chuteflow DEM simulation\""),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(w / "report.html"));
   // Only sh.nc: a report, its DEM and comparison sections saying what they need.
   fs::copy_file(d / "sh.nc", e / "sh.nc");
   r = run_shell(std::string(CHUTEFLOW_EXE) + " report -q " + e.string());

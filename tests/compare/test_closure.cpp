@@ -133,7 +133,7 @@ TEST(Closure, BadInputExitsTwoNamingTheFile) {
   EXPECT_NE(r.out.find((dir / "compare.nc").string()), std::string::npos) << r.out;
   r = test::run_cli("closure " + (dir / "nowhere").string());
   EXPECT_EQ(r.code, exit_bad_input) << r.out;
-  EXPECT_NE(r.out.find("not a directory"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no such directory"), std::string::npos) << r.out;  // a missing one is said so
   std::ofstream(dir / "compare.nc") << "not netCDF";
   r = test::run_cli("closure " + dir.string());
   EXPECT_EQ(r.code, exit_bad_input) << r.out;
