@@ -2,9 +2,7 @@
 // netCDF files in DIR, by scripts/report.py (app/report_tool.hpp).
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <filesystem>
-#include <iterator>
 
 #include "app/child.hpp"
 #include "app/commands.hpp"
@@ -22,21 +20,6 @@ int run_report(const CommonArgs& a) {
   if (!fs::is_directory(o.out_dir))
     throw InputError(
         fmt::format("report {}: not a directory (a run directory with dem.nc, sh.nc, compare.nc)", o.out_dir.string()));
-  // A report of a run that has only some files says in each section what it needs; a report of
-  // a directory with none of them would be eleven empty sections.
-  const char* outputs[] = {"dem.nc", "sh.nc", "compare.nc"};
-  if (std::none_of(std::begin(outputs), std::end(outputs), [&](const char* f) { return fs::exists(o.out_dir / f); }))
-    throw InputError(
-        fmt::format("report {}: no dem.nc, sh.nc or compare.nc in it (run `chuteflow paired CASE --out {}` "
-                    "first, or give the directory of a run)",
-                    o.out_dir.string(), o.out_dir.string()));
-  // What the report writes must be able to go where it goes, before anything is replaced.
-  if (fs::exists(o.out_dir / "report.html") && !fs::is_regular_file(o.out_dir / "report.html"))
-    throw InputError(
-        fmt::format("report {}: report.html is there but is not a file (move it away)", o.out_dir.string()));
-  if (fs::exists(o.out_dir / "figures") && !fs::is_directory(o.out_dir / "figures"))
-    throw InputError(
-        fmt::format("report {}: figures is there but is not a directory (move it away)", o.out_dir.string()));
   const RunLock lock(o.out_dir, "report", "", "");
   const int rc = run_report_script("report", o.out_dir, o.log, o.stop_requested);
   if (rc == exit_interrupted) return rc;

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <utility>
 #include <vector>
 
@@ -40,9 +42,22 @@ void require_finished_file(const std::filesystem::path& file, std::string_view a
 }
 
 void check_report_inputs(const std::filesystem::path& dir) {
-  std::vector<std::filesystem::path> present;
+  namespace fs = std::filesystem;
+  std::vector<fs::path> present;
   const std::pair<const char*, std::string_view> outputs[] = {
       {"dem.nc", nc::title_dem}, {"sh.nc", nc::title_sh}, {"compare.nc", nc::title_compare}};
+  // A run with only some files gets sections that say what they need; a directory with none is
+  // no run.
+  if (std::none_of(std::begin(outputs), std::end(outputs), [&](const auto& f) { return fs::exists(dir / f.first); }))
+    throw InputError(
+        fmt::format("report {}: no dem.nc, sh.nc or compare.nc in it (run `chuteflow paired CASE --out "
+                    "{}` first, or give the directory of a run)",
+                    dir.string(), dir.string()));
+  // What the report writes must be able to go where it goes, before anything is replaced.
+  if (fs::exists(dir / "report.html") && !fs::is_regular_file(dir / "report.html"))
+    throw InputError(fmt::format("report {}: report.html is there but is not a file (move it away)", dir.string()));
+  if (fs::exists(dir / "figures") && !fs::is_directory(dir / "figures"))
+    throw InputError(fmt::format("report {}: figures is there but is not a directory (move it away)", dir.string()));
   for (const auto& [name, title] : outputs) {
     const auto f = dir / name;
     if (!std::filesystem::is_regular_file(f)) continue;

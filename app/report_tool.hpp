@@ -19,8 +19,9 @@ std::string report_python();
 // InputError if the netCDF file's `status` is "running" (its run has not finished, or was
 // killed); `accept`, if given, names the option that reads it anyway.
 void require_finished_file(const std::filesystem::path& file, std::string_view accept = {});
-// Before the report of DIR: no input still "running", and sh.nc of the case of dem.nc (the
-// sections they share); InputError naming the difference otherwise.
+// Before the report of DIR: at least one of dem.nc, sh.nc, compare.nc, each holding what its
+// name says (its title), none still "running", sh.nc of the case of dem.nc (the sections they
+// share), and report.html and figures/ free to be written; InputError naming the problem.
 void check_report_inputs(const std::filesystem::path& dir);
 
 // Whether the page (report.html, summary.html) was written by this chuteflow: the generator

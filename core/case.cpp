@@ -226,7 +226,7 @@ Case read_case(TomlValue raw, std::string source, const std::vector<std::string>
   section(case_keys::material, read_material);
   section(case_keys::output, read_output);
   // A cap that holds no grain (release.particles = 0 fills it; a given count needs one to fit).
-  if (c.release.kind == ReleaseKind::cap && (c.cap.radius < 0.55 * c.material.diameter_max ||
+  if (c.release.kind == ReleaseKind::cap && (c.cap.radius < cap_lattice_min_spacing * c.material.diameter_max ||
                                              (c.release.particles == 0 && released_particle_estimate(c) < 1.0)))
     throw InputError(
         fmt::format("{}: release.cap_radius = {} m holds no grain of material.diameter_min .. "

@@ -94,6 +94,9 @@ double mean_particle_volume(const MaterialParams& m);
 // Particles released: release.particles, or the estimate that fills the cap at
 // release.fill_solid_fraction (the DEM reports the actual count after insertion).
 double released_particle_estimate(const Case& c);
+// The cap is filled on a lattice no finer than this many largest diameters (dem/release.cpp,
+// insert_in_cap); a cap of smaller radius holds no grain (refused when the case is read).
+inline constexpr double cap_lattice_min_spacing = 0.55;
 // Released mass (particle estimate x mean particle mass) and its bulk volume
 // mass / (density x bulk_solid_fraction), which the SH initial heap carries.
 double released_mass_estimate(const Case& c);

@@ -182,7 +182,7 @@ double insert_in_cap(const Case& c, const Chute& chute, long count, Particles& p
   std::vector<V3> pts = cap_lattice(a, R);
   while (static_cast<long>(pts.size()) < count) {
     a *= 0.99;
-    if (a < 0.55 * m.diameter_max)
+    if (a < cap_lattice_min_spacing * m.diameter_max)
       throw InputError(
           fmt::format("release.particles = {} does not fit in the cap of radius {} m with diameters "
                       "{}..{} m (the cap holds about {:.0f} at solid fraction 0.6)",
