@@ -92,8 +92,7 @@ int run_check(const CommonArgs& a) {
   const FullCase fc = load_case(a.case_path, a.overrides);
   if (fc.base.release.kind == ReleaseKind::particles) {  // the file read as the DEM reads it
     dem::Particles p;
-    dem::read_particles_file(fc.base.release.particles_file, fc.base.material.density, p);
-    dem::require_on_chute(fc.base.release.particles_file, p, fc.base.chute_geometry());
+    dem::read_released_particles(fc.base, fc.base.chute_geometry(), p);
   }
   fmt::print("case {} ({}): valid\n", fc.base.name, fc.base.source);
   if (!fc.base.description.empty()) fmt::print("  {}\n", fc.base.description);

@@ -163,7 +163,9 @@ void read_particles_file(const std::filesystem::path& file, double density, Part
     }
 }
 
-void require_on_chute(const std::filesystem::path& file, const Particles& p, const Chute& chute) {
+void read_released_particles(const Case& c, const Chute& chute, Particles& p) {
+  const std::filesystem::path& file = c.release.particles_file;
+  read_particles_file(file, c.material.density, p);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const ChutePoint c = chute.to_chute(to_vec3(p.position[i]));
     if (off_chute(chute, c, p.radius[i]))

@@ -24,9 +24,10 @@ Walls make_walls(const Chute& chute, const Case& c);
 // optional). InputError naming the file and line for a missing column, a bad number, a
 // non-positive diameter, or two overlapping particles.
 void read_particles_file(const std::filesystem::path& file, double density, Particles& p);
-// InputError naming the file if a particle read from it lies off the chute (off_chute), where
-// the first step would remove it.
-void require_on_chute(const std::filesystem::path& file, const Particles& p, const Chute& chute);
+// release.kind = "particles": the file read (read_particles_file), InputError naming it if a
+// particle lies off the chute (off_chute), where the first step would remove it. The DEM's
+// release and `chuteflow check` both read it so.
+void read_released_particles(const Case& c, const Chute& chute, Particles& p);
 
 // Fill the closed cap: N = release.particles or the estimate at fill_solid_fraction; spheres on
 // a jittered lattice at reduced size in random order (release.seed). InputError if N cannot fit.

@@ -42,8 +42,7 @@ std::string run_key(const Case& c) {
 std::optional<std::string> release(const Case& c, const Settings& st, const Chute& chute, System& s,
                                    const RunOptions& o) {
   if (c.release.kind == ReleaseKind::particles) {
-    read_particles_file(c.release.particles_file, c.material.density, s.p);
-    require_on_chute(c.release.particles_file, s.p, chute);
+    read_released_particles(c, chute, s.p);
     return fmt::format("{} particles from {}", s.p.size(), c.release.particles_file.string());
   }
   const auto cache = o.out_dir / "settled.nc";
