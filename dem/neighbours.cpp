@@ -1,9 +1,12 @@
 #include "dem/neighbours.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "dem/tile_share.hpp"
 
@@ -24,28 +27,6 @@ std::size_t bucket_of(long long key, std::size_t mask) {
   return static_cast<std::size_t>(h >> (64 - std::popcount(mask))) & mask;
 }
 
-// Visit the candidates j > i of particle i in the 27 cells around it (in no particular order).
-template <class F>
-void for_each_candidate(const Particles& p, const NeighbourList& nl, std::size_t mask, double inv_cell, std::size_t i,
-                        F&& f) {
-  const V3 x = p.position[i];
-  const long long cx = static_cast<long long>(std::floor(x.x * inv_cell));
-  const long long cy = static_cast<long long>(std::floor(x.y * inv_cell));
-  const long long cz = static_cast<long long>(std::floor(x.z * inv_cell));
-  for (long long dx = -1; dx <= 1; ++dx)
-    for (long long dy = -1; dy <= 1; ++dy)
-      for (long long dz = -1; dz <= 1; ++dz) {
-        const long long key = pack(cx + dx, cy + dy, cz + dz);
-        const std::size_t b = bucket_of(key, mask);
-        // A bucket lists its particles in increasing index: walk down while j > i.
-        for (int k = nl.bucket_start[b + 1] - 1; k >= nl.bucket_start[b]; --k) {
-          const int j = nl.bucket_particles[k];
-          if (static_cast<std::size_t>(j) <= i) break;
-          if (nl.cell[j] == key) f(j);
-        }
-      }
-}
-
 // Counting sort of the active particles into the buckets of their cells.
 void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t buckets) {
   const std::size_t n = p.size(), mask = buckets - 1;
@@ -60,66 +41,160 @@ void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
     ++nl.bucket_start[bucket_of(nl.cell[i], mask) + 1];
   }
   for (std::size_t b = 0; b < buckets; ++b) nl.bucket_start[b + 1] += nl.bucket_start[b];
-  nl.bucket_particles.resize(static_cast<std::size_t>(nl.bucket_start[buckets]));
+  nl.bucket_entries.resize(static_cast<std::size_t>(nl.bucket_start[buckets]));
   nl.count.assign(nl.bucket_start.begin(), nl.bucket_start.end() - 1);  // fill pointers
   for (std::size_t i = 0; i < n; ++i)
-    if (p.active[i]) nl.bucket_particles[nl.count[bucket_of(nl.cell[i], mask)]++] = static_cast<int>(i);
+    if (p.active[i]) {
+      const auto k = static_cast<std::size_t>(nl.count[bucket_of(nl.cell[i], mask)]++);
+      nl.bucket_entries[k] = {p.position[i], p.radius[i], nl.cell[i], static_cast<int>(i)};
+    }
 }
 
-// The rows in one pass: each thread lists the rows of its own tiles (TileShare), each tile's
-// rows into its own buffer, sorted by j; the buffers are then joined in tile order.
-void build_rows(const Particles& p, NeighbourList& nl, double inv_cell, std::size_t mask) {
-  const std::size_t n = p.size();
-  const TilePlan plan = plan_tiles(nl, n);
-  const std::size_t block = plan.tile, blocks = plan.tiles;
-  nl.count.assign(n, 0);
-  nl.start.assign(n + 1, 0);
-  nl.row_blocks.resize(std::max(nl.row_blocks.size(), blocks));
-  std::vector<std::size_t> first(blocks + 1, 0);
-#pragma omp parallel num_threads(plan.threads)
-  {
-    const TileRange own = owned_tiles(plan);
-    for (std::size_t b = own.first; b < own.end; ++b) {
-      std::vector<int>& rows = nl.row_blocks[b];
-      rows.clear();
-      for (std::size_t i = b * block, end = std::min(n, i + block); i < end; ++i) {
-        if (!p.active[i]) continue;
-        const std::size_t row = rows.size();
-        const V3 xi = p.position[i];
-        const double ri = p.radius[i] + nl.skin;
-        for_each_candidate(p, nl, mask, inv_cell, i, [&](int j) {
-          const SphereXR& c = nl.sphere[static_cast<std::size_t>(j)];
-          const V3 d = xi - c.x;
-          const double reach = ri + c.r;
-          if (dot(d, d) < reach * reach) rows.push_back(j);
-        });
-        std::sort(rows.begin() + static_cast<std::ptrdiff_t>(row), rows.end());
-        nl.count[i] = static_cast<int>(rows.size() - row);
+// The key of the cell (dx, dy, dz) away: pack() is linear in each axis within its 21 bits.
+long long neighbour_key(long long key, long long dx, long long dy, long long dz) {
+  return key + (dx << 42) + (dy << 21) + dz;
+}
+
+// The half stencil: the 13 neighbour cells after a cell in (x, y, z) order, so that every pair
+// of distinct neighbouring cells is visited once.
+constexpr int half_stencil[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0}, {0, 1, 1},  {1, -1, -1}, {1, -1, 0}, {1, -1, 1},
+                                     {1, 0, -1}, {1, 0, 0},  {1, 0, 1}, {1, 1, -1}, {1, 1, 0},   {1, 1, 1}};
+
+// Each occupied cell's key once (a bucket may hold several cells).
+void list_cells(const NeighbourList& nl, std::vector<long long>& cells) {
+  cells.clear();
+  const std::size_t buckets = nl.bucket_start.size() - 1;
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t first = cells.size();
+    for (int k = nl.bucket_start[b]; k < nl.bucket_start[b + 1]; ++k) {
+      const long long key = nl.bucket_entries[static_cast<std::size_t>(k)].key;
+      bool seen = false;
+      for (std::size_t c = first; c < cells.size() && !seen; ++c) seen = cells[c] == key;
+      if (!seen) cells.push_back(key);
+    }
+  }
+}
+
+// Append the particles of cell `key` (in increasing index) to the gathered candidates g[0, m).
+void gather_cell(const NeighbourList& nl, std::size_t mask, long long key, BuildScratch& g, std::size_t& m) {
+  const std::size_t b = bucket_of(key, mask);
+  const auto first = static_cast<std::size_t>(nl.bucket_start[b]),
+             end = static_cast<std::size_t>(nl.bucket_start[b + 1]);
+  if (m + (end - first) > g.id.size()) g.grow(2 * (m + end - first));
+  for (std::size_t k = first; k < end; ++k) {
+    const BucketEntry& c = nl.bucket_entries[k];
+    if (c.key != key) continue;
+    g.x[m] = c.x.x;
+    g.y[m] = c.x.y;
+    g.z[m] = c.x.z;
+    g.r[m] = c.r;
+    g.reach[m] = c.r + nl.skin;
+    g.id[m] = c.id;
+    ++m;
+  }
+}
+
+// The pairs of one cell: among its own particles and with those of its half stencil, each pair
+// (lo, hi) by array index appended to g.pairs when |x_lo - x_hi| < (r_lo + skin) + r_hi, the
+// test and its rounding being those of the row's own particle lo.
+void pairs_of_cell(const NeighbourList& nl, std::size_t mask, long long cell, BuildScratch& g) {
+  std::size_t m = 0;
+  gather_cell(nl, mask, cell, g, m);
+  const std::size_t home = m;
+  for (const auto& o : half_stencil) gather_cell(nl, mask, neighbour_key(cell, o[0], o[1], o[2]), g, m);
+  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data(), *r = g.r.data(), *reach = g.reach.data();
+  const int* id = g.id.data();
+  unsigned char* hit = g.hit.data();
+  for (std::size_t a = 0; a < home; ++a) {
+    const double xa = x[a], ya = y[a], za = z[a], ra = r[a], reach_a = reach[a];
+    const int i = id[a];
+    // Home particles come in increasing index, so those after a have the larger one.
+#pragma omp simd
+    for (std::size_t c = a + 1; c < m; ++c) {
+      const double dx = xa - x[c], dy = ya - y[c], dz = za - z[c];
+      const double d2 = dx * dx + dy * dy + dz * dz, from_a = reach_a + r[c], from_c = reach[c] + ra;
+      const bool a_lo = i < id[c];  // both tests computed, one kept: no branch in the loop
+      hit[c] = static_cast<unsigned char>((a_lo & (d2 < from_a * from_a)) | (!a_lo & (d2 < from_c * from_c)));
+    }
+    // The hits are few: read them eight at a time.
+    for (std::size_t c0 = a + 1; c0 < m; c0 += 8) {
+      std::uint64_t word = 0;
+      std::memcpy(&word, hit + c0, 8);
+      for (; word != 0; word &= word - 1) {
+        const std::size_t c = c0 + static_cast<std::size_t>(std::countr_zero(word)) / 8;
+        if (c >= m) break;
+        const int j = id[c];
+        g.pairs.push_back(std::min(i, j));
+        g.pairs.push_back(std::max(i, j));
       }
     }
+  }
+}
+
+// The rows: each thread finds the pairs of a share of the occupied cells; the pairs are then
+// placed in their rows (CSR over the lower index) and each row sorted by j, so the list does not
+// depend on which thread found what.
+void build_rows(const Particles& p, NeighbourList& nl, std::size_t mask) {
+  const std::size_t n = p.size();
+  const TilePlan plan = plan_tiles(nl, n);
+  list_cells(nl, nl.cells);
+  const auto team = static_cast<std::size_t>(plan.threads);
+  nl.build_scratch.resize(std::max(nl.build_scratch.size(), team));
+  nl.start.assign(n + 1, 0);
+#pragma omp parallel num_threads(plan.threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    BuildScratch& g = nl.build_scratch[t];
+    g.pairs.clear();
+#pragma omp for schedule(dynamic, 32)
+    for (std::size_t c = 0; c < nl.cells.size(); ++c) pairs_of_cell(nl, mask, nl.cells[c], g);
+    // Each thread's pairs per row, then its place in each row after the threads before it.
+    g.row_count.assign(n, 0);
+    for (std::size_t k = 0; k < g.pairs.size(); k += 2) ++g.row_count[static_cast<std::size_t>(g.pairs[k])];
 #pragma omp barrier
+#pragma omp for
+    for (std::size_t i = 0; i < n; ++i) {
+      int place = 0;
+      for (std::size_t u = 0; u < team; ++u) place += nl.build_scratch[u].row_count[i];
+      nl.start[i + 1] = place;
+    }
 #pragma omp single
     {
-      for (std::size_t b = 0; b < blocks; ++b) first[b + 1] = first[b] + nl.row_blocks[b].size();
-      for (std::size_t i = 0; i < n; ++i) nl.start[i + 1] = nl.start[i] + nl.count[i];
-      nl.index.resize(first[blocks]);
+      for (std::size_t i = 0; i < n; ++i) nl.start[i + 1] += nl.start[i];
+      nl.index.resize(static_cast<std::size_t>(nl.start[n]));
     }
-    for (std::size_t b = own.first; b < own.end; ++b)
-      std::copy(nl.row_blocks[b].begin(), nl.row_blocks[b].end(),
-                nl.index.begin() + static_cast<std::ptrdiff_t>(first[b]));
+#pragma omp for
+    for (std::size_t i = 0; i < n; ++i) {
+      int place = nl.start[i];
+      for (std::size_t u = 0; u < team; ++u) {
+        const int count = nl.build_scratch[u].row_count[i];
+        nl.build_scratch[u].row_count[i] = place;
+        place += count;
+      }
+    }
+    for (std::size_t k = 0; k < g.pairs.size(); k += 2)
+      nl.index[static_cast<std::size_t>(g.row_count[static_cast<std::size_t>(g.pairs[k])]++)] = g.pairs[k + 1];
+#pragma omp barrier
+    for_owned_particles(
+        plan, [&](std::size_t i) { std::sort(nl.index.begin() + nl.start[i], nl.index.begin() + nl.start[i + 1]); });
   }
 }
 
 // Entries k = (i, j) with j beyond i's tile, listed under j in increasing k (so increasing i).
 void build_reverse(NeighbourList& nl, std::size_t n) {
   const std::size_t tile = tile_size(nl, n);
-  auto tile_end = [&](std::size_t i) { return (i / tile + 1) * tile; };
-  nl.reverse_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const auto j = static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)]);
-      if (j >= tile_end(i)) ++nl.reverse_start[j + 1];
+  // f(k, j) for the entries of rows i whose partner j lies beyond i's tile, in increasing k.
+  auto each_beyond = [&](auto&& f) {
+    for (std::size_t first = 0; first < n; first += tile) {
+      const std::size_t end = std::min(n, first + tile);
+      for (auto k = static_cast<std::size_t>(nl.start[first]); k < static_cast<std::size_t>(nl.start[end]); ++k) {
+        const auto j = static_cast<std::size_t>(nl.index[k]);
+        if (j >= end) f(k, j);
+      }
     }
+  };
+  nl.reverse_start.assign(n + 1, 0);
+  each_beyond([&](std::size_t, std::size_t j) { ++nl.reverse_start[j + 1]; });
   for (std::size_t j = 0; j < n; ++j) nl.reverse_start[j + 1] += nl.reverse_start[j];
   const auto places = static_cast<std::size_t>(nl.reverse_start[n]);
   nl.reverse_slot.assign(nl.index.size(), -1);
@@ -127,41 +202,77 @@ void build_reverse(NeighbourList& nl, std::size_t n) {
   nl.reverse_force.resize(places);
   if (nl.rolling_history) nl.reverse_torque.resize(places);
   nl.count.assign(nl.reverse_start.begin(), nl.reverse_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const auto j = static_cast<std::size_t>(nl.index[static_cast<std::size_t>(k)]);
-      if (j < tile_end(i)) continue;
-      const int q = nl.count[j]++;
-      nl.reverse_slot[static_cast<std::size_t>(k)] = q;
-      nl.reverse_partner[static_cast<std::size_t>(q)] = static_cast<int>(i);
-    }
+  // The row of entry k: rows are walked in order, so keep a cursor.
+  std::size_t i = 0;
+  each_beyond([&](std::size_t k, std::size_t j) {
+    while (static_cast<std::size_t>(nl.start[i + 1]) <= k) ++i;
+    const int q = nl.count[j]++;
+    nl.reverse_slot[k] = q;
+    nl.reverse_partner[static_cast<std::size_t>(q)] = static_cast<int>(i);
+  });
 }
 
-// The history of the pairs that are still listed; the others have separated by more than skin.
-void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& h) {
-  const std::size_t n = p.size(), m = nl.index.size();
-  nl.touching.assign(m, 0);
-  nl.spring.assign(m, V3{});
+// The list's history arrays sized for its new rows; every entry is then written by its row.
+void size_history(NeighbourList& nl) {
+  const std::size_t m = nl.index.size();
+  nl.touching.resize(m);
+  nl.spring.resize(m);
   if (nl.rolling_history)
-    nl.rolling.assign(m, V3{});
+    nl.rolling.resize(m);
   else
     nl.rolling.clear();
-  nl.reverse_touching.assign(nl.reverse_partner.size(), 0);
-  if (h.size() == 0) return;
+  nl.reverse_touching.resize(nl.reverse_partner.size());
+}
+
+// Entry e's history: in contact with these springs, or not (spring nullptr).
+void set_history(NeighbourList& nl, std::size_t e, const V3* spring, const V3* rolling) {
+  nl.touching[e] = spring ? 1 : 0;
+  if (nl.reverse_slot[e] >= 0) nl.reverse_touching[static_cast<std::size_t>(nl.reverse_slot[e])] = nl.touching[e];
+  nl.spring[e] = spring ? *spring : V3{};
+  if (nl.rolling_history) nl.rolling[e] = rolling ? *rolling : V3{};
+}
+
+// The history of the pairs that are still listed, by the pair's ids; the others have separated
+// by more than skin.
+void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& h) {
+  size_history(nl);
   const bool rolling = nl.rolling_history && h.rolling.size() == h.size();
-  const TilePlan plan = plan_tiles(nl, n);
+  const TilePlan plan = plan_tiles(nl, p.size());
 #pragma omp parallel num_threads(plan.threads)
   for_owned_particles(plan, [&](std::size_t i) {
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       const auto e = static_cast<std::size_t>(k);
       const int a = p.id[i], b = p.id[static_cast<std::size_t>(nl.index[e])];
-      const int q = find_contact(h, a, b);
-      if (q < 0) continue;
+      const int q = h.size() == 0 ? -1 : find_contact(h, a, b);
+      if (q < 0) {
+        set_history(nl, e, nullptr, nullptr);
+        continue;
+      }
       const double sign = a < b ? 1.0 : -1.0;  // the history is stored as seen from the lower id
-      nl.touching[e] = 1;
-      if (nl.reverse_slot[e] >= 0) nl.reverse_touching[static_cast<std::size_t>(nl.reverse_slot[e])] = 1;
-      nl.spring[e] = sign * h.spring[static_cast<std::size_t>(q)];
-      if (rolling) nl.rolling[e] = sign * h.rolling[static_cast<std::size_t>(q)];
+      const auto u = static_cast<std::size_t>(q);
+      const V3 spring = sign * h.spring[u], roll = rolling ? sign * h.rolling[u] : V3{};
+      set_history(nl, e, &spring, rolling ? &roll : nullptr);
+    }
+  });
+}
+
+// The same when the particle order has not changed since the previous build: row i's old and
+// new entries are both sorted by j, so one merge per row finds the pairs still listed.
+void carry_history(const Particles& p, NeighbourList& nl) {
+  size_history(nl);
+  const PreviousRows& o = nl.previous;
+  const bool rolling = nl.rolling_history && !o.rolling.empty() && o.rolling.size() == o.index.size();
+  const TilePlan plan = plan_tiles(nl, p.size());
+#pragma omp parallel num_threads(plan.threads)
+  for_owned_particles(plan, [&](std::size_t i) {
+    auto q = static_cast<std::size_t>(o.start[i]);
+    const auto end = static_cast<std::size_t>(o.start[i + 1]);
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const auto e = static_cast<std::size_t>(k);
+      const int j = nl.index[e];
+      while (q < end && o.index[q] < j) ++q;
+      const bool carried = q < end && o.index[q] == j && o.touching[q];
+      set_history(nl, e, carried ? &o.spring[q] : nullptr, carried && rolling ? &o.rolling[q] : nullptr);
     }
   });
 }
@@ -218,7 +329,19 @@ void build_neighbours(const Particles& p, NeighbourList& nl) {
   const std::size_t n = p.size();
   nl.sphere.resize(n);
   for (std::size_t i = 0; i < n; ++i) nl.sphere[i] = {p.position[i], p.radius[i]};
-  ContactHistory history = nl.has_pending ? std::move(nl.pending) : contact_history(p, nl);
+  // Between sorts and restarts the particles keep their places: the history is carried row by
+  // row from the previous list, otherwise by the pairs' ids.
+  const bool same_order = !nl.has_pending && nl.start.size() == n + 1 && nl.touching.size() == nl.index.size();
+  ContactHistory history;
+  if (same_order) {
+    std::swap(nl.previous.start, nl.start);
+    std::swap(nl.previous.index, nl.index);
+    std::swap(nl.previous.touching, nl.touching);
+    std::swap(nl.previous.spring, nl.spring);
+    std::swap(nl.previous.rolling, nl.rolling);
+  } else {
+    history = nl.has_pending ? std::move(nl.pending) : contact_history(p, nl);
+  }
   nl.pending = ContactHistory{};
   nl.has_pending = false;
   double r_max = 0.0;
@@ -228,9 +351,12 @@ void build_neighbours(const Particles& p, NeighbourList& nl) {
   std::size_t buckets = 1;
   while (buckets < 2 * n) buckets *= 2;
   hash_cells(p, nl, inv_cell, buckets);
-  build_rows(p, nl, inv_cell, buckets - 1);
+  build_rows(p, nl, buckets - 1);
   build_reverse(nl, n);
-  apply_history(p, nl, history);
+  if (same_order)
+    carry_history(p, nl);
+  else
+    apply_history(p, nl, history);
   nl.near_walls.clear();
   nl.reference = p.position;
   nl.reference_radius = p.radius;

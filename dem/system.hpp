@@ -99,6 +99,36 @@ struct TileShare {
   std::vector<double> busy;        // seconds in the last force evaluation, per thread
 };
 
+// A particle as the cell hash lists it: centre, radius, cell key and index.
+struct BucketEntry {
+  V3 x;
+  double r;
+  long long key;
+  int id;
+};
+
+// Scratch of a neighbour build, per thread: the candidates gathered from a cell and its half
+// stencil (as columns), the pairs found (lo, hi, lo, hi, ...) and their places in the rows.
+struct BuildScratch {
+  std::vector<double> x, y, z, r, reach;
+  std::vector<int> id;
+  std::vector<unsigned char> hit;
+  std::vector<int> pairs;
+  std::vector<int> row_count;  // this thread's pairs per row, then its fill pointers
+  void grow(std::size_t m) {   // the hits are read eight at a time: 8 bytes of slack
+    for (auto* v : {&x, &y, &z, &r, &reach}) v->resize(m);
+    id.resize(m);
+    hit.resize(m + 8);
+  }
+};
+
+// The rows and history of the previous build (moved aside while the next is built).
+struct PreviousRows {
+  std::vector<int> start, index;
+  std::vector<signed char> touching;
+  std::vector<V3> spring, rolling;
+};
+
 // Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
 // by j. The rows are evaluated a tile at a time (`tile` consecutive particles, one thread per
 // tile); each pair's force is evaluated once, by row i. A partner j in i's tile takes its share
@@ -149,9 +179,12 @@ struct NeighbourList {
   long sorts = 0;
   // Scratch of the cell hash.
   std::vector<long long> cell;
-  std::vector<int> bucket_start, bucket_particles;
+  std::vector<int> bucket_start;
+  std::vector<BucketEntry> bucket_entries;  // the particles by bucket, in increasing index
   std::vector<int> count;
-  std::vector<std::vector<int>> row_blocks;  // the rows of each block of the build
+  std::vector<long long> cells;  // the occupied cells' keys
+  std::vector<BuildScratch> build_scratch;
+  PreviousRows previous;  // per thread of the build
 };
 
 // The tile of the row pass for n particles: nl.tile if set, else n / 32 within [256, 1024] (16

@@ -334,6 +334,76 @@ System heap_in_cap(const Chute& chute) {
   return a;
 }
 
+// The list by brute force: every active pair i < j with |x_i - x_j| < (r_i + skin) + r_j, in
+// row i, sorted by j.
+std::vector<std::vector<int>> brute_force_rows(const Particles& p, double skin) {
+  std::vector<std::vector<int>> rows(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      if (!p.active[i] || !p.active[j]) continue;
+      const V3 d = p.position[i] - p.position[j];
+      const double reach = (p.radius[i] + skin) + p.radius[j];
+      if (dot(d, d) < reach * reach) rows[i].push_back(static_cast<int>(j));
+    }
+  return rows;
+}
+
+TEST(Neighbours, TheListHoldsEveryPairWithinReachOnceOnAnyThreadCount) {
+  // 3000 spheres of 2 - 3 mm (two threads from 1024 on) scattered around the origin, so that the
+  // cells straddle zero on every axis, in a random order; every seventh inactive. A failure here
+  // would be a missed or doubled pair (a cell of the half stencil skipped or visited twice).
+  Particles p;
+  std::uint64_t state = 12345;
+  auto uniform = [&]() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < 3000; ++k)
+    p.add({0.08 * uniform() - 0.04, 0.08 * uniform() - 0.04, 0.04 * uniform() - 0.02}, 0.002 + 0.001 * uniform(),
+          density);
+  for (std::size_t i = 0; i < p.size(); i += 7) p.active[i] = 0;
+  const std::vector<std::vector<int>> expected = brute_force_rows(p, 0.001);
+  std::size_t pairs = 0;
+  for (const auto& row : expected) pairs += row.size();
+  ASSERT_GT(pairs, 3000u);  // a dense enough pack that most cells hold several spheres
+  const int before = omp_get_max_threads();
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    NeighbourList nl;
+    nl.skin = 0.001;
+    build_neighbours(p, nl);
+    ASSERT_EQ(nl.start.size(), p.size() + 1);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::vector<int> row(nl.index.begin() + nl.start[i], nl.index.begin() + nl.start[i + 1]);
+      ASSERT_EQ(row, expected[i]) << "row " << i << ", " << t << " threads";
+    }
+  }
+  omp_set_num_threads(before);
+}
+
+TEST(Neighbours, HistoryCarriedRowByRowIsTheHistoryCarriedByIds) {
+  // A heap with springs: a rebuild in place (the rows merged with the previous ones) and a rebuild
+  // from the history by the pairs' ids (as after a sort) must give the same springs to the bit.
+  const Chute chute = plane_chute(40.0, false, 0.05);
+  System a = heap_in_cap(chute);
+  for (std::size_t i = 0; i < a.p.size(); ++i) a.p.position[i].z += 1e-4 * std::sin(static_cast<double>(i));
+  System b = a;
+  b.nl.pending = contact_history(b.p, b.nl);
+  b.nl.has_pending = true;
+  build_neighbours(a);
+  build_neighbours(b);
+  ASSERT_EQ(a.nl.index, b.nl.index);
+  long touching = 0;
+  for (std::size_t e = 0; e < a.nl.index.size(); ++e) {
+    ASSERT_EQ(a.nl.touching[e], b.nl.touching[e]) << e;
+    ASSERT_EQ(a.nl.spring[e].x, b.nl.spring[e].x) << e;
+    ASSERT_EQ(a.nl.spring[e].z, b.nl.spring[e].z) << e;
+    touching += a.nl.touching[e];
+  }
+  EXPECT_EQ(a.nl.reverse_touching, b.nl.reverse_touching);
+  EXPECT_GT(touching, 1000);  // the heap's 1,231 contacts, each with its spring
+}
+
 TEST(Sort, ForcesAndHistoryDoNotDependOnTheParticleOrder) {
   const Chute chute = plane_chute(40.0, false, 0.05);
   System a = heap_in_cap(chute);
