@@ -52,7 +52,7 @@ void hash_cells(const Particles& p, NeighbourList& nl, double inv_cell, std::siz
 
 // The key of the cell (dx, dy, dz) away: pack() is linear in each axis within its 21 bits.
 long long neighbour_key(long long key, long long dx, long long dy, long long dz) {
-  return key + (dx << 42) + (dy << 21) + dz;
+  return key + dx * (1LL << 42) + dy * (1LL << 21) + dz;
 }
 
 // The half stencil: the 13 neighbour cells after a cell in (x, y, z) order, so that every pair
@@ -138,12 +138,13 @@ void build_rows(const Particles& p, NeighbourList& nl, std::size_t mask) {
   const std::size_t n = p.size();
   const TilePlan plan = plan_tiles(nl, n);
   list_cells(nl, nl.cells);
-  const auto team = static_cast<std::size_t>(plan.threads);
-  nl.build_scratch.resize(std::max(nl.build_scratch.size(), team));
+  nl.build_scratch.resize(std::max(nl.build_scratch.size(), static_cast<std::size_t>(plan.threads)));
   nl.start.assign(n + 1, 0);
 #pragma omp parallel num_threads(plan.threads)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    // The team may be smaller than planned: only its own scratch enters.
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()),
+               team = static_cast<std::size_t>(omp_get_num_threads());
     BuildScratch& g = nl.build_scratch[t];
     g.pairs.clear();
 #pragma omp for schedule(dynamic, 32)
