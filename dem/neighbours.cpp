@@ -233,9 +233,9 @@ void set_history(NeighbourList& nl, std::size_t e, const V3* spring, const V3* r
   if (nl.rolling_history) nl.rolling[e] = rolling ? *rolling : V3{};
 }
 
-// The history of the pairs that are still listed, by the pair's ids; the others have separated
-// by more than skin.
-void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& h) {
+// The history of the pairs that are still listed, keyed by the pairs' ids, or by their array
+// indices (row_history); the others have separated by more than skin.
+void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& h, bool by_index) {
   size_history(nl);
   const bool rolling = nl.rolling_history && h.rolling.size() == h.size();
   const TilePlan plan = plan_tiles(nl, p.size());
@@ -243,7 +243,8 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
   for_owned_particles(plan, [&](std::size_t i) {
     for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
       const auto e = static_cast<std::size_t>(k);
-      const int a = p.id[i], b = p.id[static_cast<std::size_t>(nl.index[e])];
+      const auto j = static_cast<std::size_t>(nl.index[e]);
+      const int a = by_index ? static_cast<int>(i) : p.id[i], b = by_index ? static_cast<int>(j) : p.id[j];
       const int q = h.size() == 0 ? -1 : find_contact(h, a, b);
       if (q < 0) {
         set_history(nl, e, nullptr, nullptr);
@@ -253,27 +254,6 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
       const auto u = static_cast<std::size_t>(q);
       const V3 spring = sign * h.spring[u], roll = rolling ? sign * h.rolling[u] : V3{};
       set_history(nl, e, &spring, rolling ? &roll : nullptr);
-    }
-  });
-}
-
-// The same when the particle order has not changed since the previous build: row i's old and
-// new entries are both sorted by j, so one merge per row finds the pairs still listed.
-void carry_history(const Particles& p, NeighbourList& nl) {
-  size_history(nl);
-  const PreviousRows& o = nl.previous;
-  const bool rolling = nl.rolling_history && !o.rolling.empty() && o.rolling.size() == o.index.size();
-  const TilePlan plan = plan_tiles(nl, p.size());
-#pragma omp parallel num_threads(plan.threads)
-  for_owned_particles(plan, [&](std::size_t i) {
-    auto q = static_cast<std::size_t>(o.start[i]);
-    const auto end = static_cast<std::size_t>(o.start[i + 1]);
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const auto e = static_cast<std::size_t>(k);
-      const int j = nl.index[e];
-      while (q < end && o.index[q] < j) ++q;
-      const bool carried = q < end && o.index[q] == j && o.touching[q];
-      set_history(nl, e, carried ? &o.spring[q] : nullptr, carried && rolling ? &o.rolling[q] : nullptr);
     }
   });
 }
@@ -311,6 +291,24 @@ ContactHistory contact_history(const Particles& p, const NeighbourList& nl) {
   return h;
 }
 
+void row_history(const NeighbourList& nl, std::size_t n, ContactHistory& h) {
+  h.start.assign(n + 1, 0);
+  h.partner.clear();
+  h.spring.clear();
+  h.rolling.clear();
+  if (nl.touching.size() != nl.index.size() || nl.start.size() != n + 1) return;
+  const bool rolling = nl.rolling.size() == nl.index.size() && !nl.rolling.empty();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (auto k = static_cast<std::size_t>(nl.start[i]); k < static_cast<std::size_t>(nl.start[i + 1]); ++k)
+      if (nl.touching[k]) {
+        h.partner.push_back(nl.index[k]);
+        h.spring.push_back(nl.spring[k]);
+        if (rolling) h.rolling.push_back(nl.rolling[k]);
+      }
+    h.start[i + 1] = static_cast<int>(h.partner.size());
+  }
+}
+
 int find_contact(const ContactHistory& h, int a, int b) {
   const int lo = std::min(a, b), hi = std::max(a, b);
   if (lo < 0 || static_cast<std::size_t>(lo) + 1 >= h.start.size()) return -1;
@@ -330,19 +328,13 @@ void build_neighbours(const Particles& p, NeighbourList& nl) {
   const std::size_t n = p.size();
   nl.sphere.resize(n);
   for (std::size_t i = 0; i < n; ++i) nl.sphere[i] = {p.position[i], p.radius[i]};
-  // Between sorts and restarts the particles keep their places: the history is carried row by
-  // row from the previous list, otherwise by the pairs' ids.
+  // Between sorts and restarts the particles keep their places: the history is taken by the
+  // pairs' array indices, a pass over the rows; otherwise by their ids.
   const bool same_order = !nl.has_pending && nl.start.size() == n + 1 && nl.touching.size() == nl.index.size();
-  ContactHistory history;
-  if (same_order) {
-    std::swap(nl.previous.start, nl.start);
-    std::swap(nl.previous.index, nl.index);
-    std::swap(nl.previous.touching, nl.touching);
-    std::swap(nl.previous.spring, nl.spring);
-    std::swap(nl.previous.rolling, nl.rolling);
-  } else {
-    history = nl.has_pending ? std::move(nl.pending) : contact_history(p, nl);
-  }
+  if (same_order)
+    row_history(nl, n, nl.carried);
+  else
+    nl.carried = nl.has_pending ? std::move(nl.pending) : contact_history(p, nl);
   nl.pending = ContactHistory{};
   nl.has_pending = false;
   double r_max = 0.0;
@@ -353,11 +345,16 @@ void build_neighbours(const Particles& p, NeighbourList& nl) {
   while (buckets < 2 * n) buckets *= 2;
   hash_cells(p, nl, inv_cell, buckets);
   build_rows(p, nl, buckets - 1);
+  if (n >= nl.release_scratch_from) {
+    // The cell hash and the pairs found are not needed past this point: for large N their
+    // memory goes back before the reverse rows and the history are sized (the peak).
+    std::vector<BucketEntry>().swap(nl.bucket_entries);
+    std::vector<long long>().swap(nl.cell);
+    std::vector<long long>().swap(nl.cells);
+    for (BuildScratch& g : nl.build_scratch) g = BuildScratch{};
+  }
   build_reverse(nl, n);
-  if (same_order)
-    carry_history(p, nl);
-  else
-    apply_history(p, nl, history);
+  apply_history(p, nl, nl.carried, same_order);
   nl.near_walls.clear();
   nl.reference = p.position;
   nl.reference_radius = p.radius;

@@ -17,6 +17,9 @@ bool walls_stale(const NeighbourList& nl, const Walls& w);
 
 // The particle-particle contacts of the list (entries touching), by the pair's ids.
 ContactHistory contact_history(const Particles& p, const NeighbourList& nl);
+// The same keyed by the particles' array indices (valid while their order is unchanged): the
+// list's touching entries in row order; written into h, whose storage is reused.
+void row_history(const NeighbourList& nl, std::size_t n, ContactHistory& h);
 // The place of the contact of ids a and b in h (its history is stored as seen from the lower
 // id); -1 if none.
 int find_contact(const ContactHistory& h, int a, int b);

@@ -122,13 +122,6 @@ struct BuildScratch {
   }
 };
 
-// The rows and history of the previous build (moved aside while the next is built).
-struct PreviousRows {
-  std::vector<int> start, index;
-  std::vector<signed char> touching;
-  std::vector<V3> spring, rolling;
-};
-
 // Half neighbour list: row i lists the j > i (array index) closer than r_i + r_j + skin, sorted
 // by j. The rows are evaluated a tile at a time (`tile` consecutive particles, one thread per
 // tile); each pair's force is evaluated once, by row i. A partner j in i's tile takes its share
@@ -154,6 +147,10 @@ struct NeighbourList {
   // From this particle count on the row pass prefetches the partners' data (for large N a
   // particle's partners a Morton jump away are out of cache; docs/performance.md).
   std::size_t prefetch_from = 32768;
+  // From this particle count on a build releases its scratch (the cell hash's entries, the pairs
+  // found) once the rows are placed, so that it does not add to the peak memory; below, it is
+  // kept for the next build.
+  std::size_t release_scratch_from = 131072;
   TileShare share;  // the threads' tiles
   // Reverse rows: for each j the entries k = (i, j) from other tiles in increasing i. Entry k's
   // place q there (reverse_slot[k], -1 within the tile); per place the partner i, the entry's
@@ -182,9 +179,9 @@ struct NeighbourList {
   std::vector<int> bucket_start;
   std::vector<BucketEntry> bucket_entries;  // the particles by bucket, in increasing index
   std::vector<int> count;
-  std::vector<long long> cells;  // the occupied cells' keys
-  std::vector<BuildScratch> build_scratch;
-  PreviousRows previous;  // per thread of the build
+  std::vector<long long> cells;             // the occupied cells' keys
+  std::vector<BuildScratch> build_scratch;  // per thread of the build
+  ContactHistory carried;                   // the history carried into the build
 };
 
 // The tile of the row pass for n particles: nl.tile if set, else n / 32 within [256, 1024] (16
