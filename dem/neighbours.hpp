@@ -1,8 +1,9 @@
 #pragma once
 // Neighbour search for polydisperse spheres: linked cells (cell size 2 r_max + skin) hashed
-// into a table of about 2 N buckets, so the domain's extent costs nothing; a half Verlet list
-// of every pair closer than r_i + r_j + skin with the contact history moved over by the pair's
-// ids; the walls near each particle; a rebuild trigger on displacement.
+// into a table of about 2 N buckets, so the domain's extent costs nothing, searched a cell at a
+// time with its half stencil (docs/dem.md); a half Verlet list of every pair closer than
+// r_i + r_j + skin with the contact history moved over by the pairs' array indices (or their
+// ids after a sort); the walls near each particle; a rebuild trigger on displacement.
 #include "dem/system.hpp"
 
 namespace cf::dem {
