@@ -245,7 +245,7 @@ void apply_history(const Particles& p, NeighbourList& nl, const ContactHistory& 
       const auto e = static_cast<std::size_t>(k);
       const auto j = static_cast<std::size_t>(nl.index[e]);
       const int a = by_index ? static_cast<int>(i) : p.id[i], b = by_index ? static_cast<int>(j) : p.id[j];
-      const int q = h.size() == 0 ? -1 : find_contact(h, a, b);
+      const int q = find_contact(h, a, b);  // -1 for an empty history too
       if (q < 0) {
         set_history(nl, e, nullptr, nullptr);
         continue;
