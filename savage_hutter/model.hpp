@@ -37,7 +37,7 @@ struct Params {
   EarthPressureTable k;
   double band_s = 0, band_y = 0;  // 1 / (2 ds rest_strain_rate), across: physics.hpp passive_weight
   Limiter limiter = Limiter::minmod;
-  Scheme scheme = Scheme::noc;
+  Scheme scheme = Scheme::central_upwind;
 };
 
 // Flags of a cell as a source of the staggered update (bits) ...

@@ -14,7 +14,7 @@ namespace {
 
 using enum KeyType;
 
-constexpr std::string_view schemes[] = {"noc", "central_upwind"};
+constexpr std::string_view schemes[] = {"central_upwind", "noc"};
 constexpr std::string_view limiters[] = {"minmod", "superbee", "woodward", "vanleer"};
 constexpr std::string_view earth_pressures[] = {"savage_hutter", "isotropic"};
 constexpr std::string_view obstacles[] = {"wall", "topography"};
@@ -37,7 +37,8 @@ constexpr KeySpec head[] = {
     {.name = "scheme",
      .type = choice,
      .choices = schemes,
-     .meaning = "TVD-NOC (Nessyahu-Tadmor) or Kurganov-Petrova central-upwind with ARKODE"},
+     .meaning = "Kurganov-Petrova central-upwind with ARKODE (it holds the dead zone at a dam), or TVD-NOC "
+                "(Nessyahu-Tadmor; faster, its dead zone creeps: docs/savage-hutter.md)"},
     {.name = "limiter", .type = choice, .choices = limiters, .meaning = "slope limiter"},
     {.name = "cfl",
      .number = 0.45,

@@ -18,7 +18,7 @@ enum class EarthPressure { savage_hutter, isotropic };
 struct Settings {
   long cells_s = 383;  // about 5 mm on the 1.915 m chute
   long cells_y = 220;  // about 5 mm across 1.1 m
-  Scheme scheme = Scheme::noc;
+  Scheme scheme = Scheme::central_upwind;
   Limiter limiter = Limiter::minmod;
   double cfl = 0.45;
   double dry_depth = 1e-4;  // m

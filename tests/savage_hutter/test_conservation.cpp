@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/geometry_output.hpp"
 #include "helpers.hpp"
@@ -140,4 +141,27 @@ TEST(Retained, OnlyWetMaterialAtRestInTheRegionCounts) {
   S.w.h()[cells[2]] = 0.01;                 // 10 mm at 1 m/s: not counted
   S.w.hu()[cells[2]] = 0.01;
   EXPECT_DOUBLE_EQ(retained_volume(m, S.w, rest), 0.01 * m.cell_area());
+}
+
+// The dead zone in front of the dam (docs/savage-hutter.md, "The dead zone in front of the
+// dam"): with the default scheme, central-upwind, the deposit the stream leaves against the
+// 80 mm dam stays at rest. Default case on 20 mm cells: at 2, 2.5 and 3 s at least 10 % of the
+// release is at rest (|U| < output.rest_speed) in the retained region, and that is at least 60 %
+// of what the region holds. Why 10 %: the DEM holds 16.8 % and the experiment 17.5 %; this
+// scheme holds 19 – 28 % at these times on 20, 10 and 5 mm cells (16 % on 2.5 mm), while a
+// creeping deposit holds 0 – 2.5 % (TVD-NOC, 0 % on these cells).
+TEST(DeadZone, TheDefaultSchemeKeepsTheDepositInFrontOfTheDamAtRest) {
+  auto t = default_coarse({});
+  Solver S = make_solver(t.c, t.s);
+  ASSERT_EQ(S.model.p.scheme, Scheme::central_upwind);
+  const double v0 = total_volume(S);
+  for (const double at : {2.0, 2.5, 3.0}) {
+    while (S.t < at) step(S, at);
+    const double rest = retained_volume(S.model, S.w, t.c.output.rest_speed);
+    const double region = retained_volume(S.model, S.w, std::numeric_limits<double>::infinity());
+    std::printf("t = %.1f s: at rest in the retained region %.2f %% of the release, the region %.2f %%\n", S.t,
+                100.0 * rest / v0, 100.0 * region / v0);
+    EXPECT_GE(rest, 0.10 * v0) << "t = " << S.t;
+    EXPECT_GE(rest, 0.60 * region) << "t = " << S.t;
+  }
 }

@@ -192,9 +192,10 @@ def section5(c):
         return L + ["No paired run finished."]
     L += [table(["case", "L1 near the dam", "L1 far", "retained DEM", "retained SH", "over the top DEM",
                  "over the top SH"], rows), ""] + lines + [""]
-    return L + ["How the step's overflow follows the dam's height against the DEM's: section 2. Why the SH "
-                "deposit in front of the dam holds less than the DEM's and does not come quite to rest (it creeps "
-                "at a few cm/s) and the two remedies measured: docs/savage-hutter.md, \"Known limitations\".",
+    return L + ["How the step's overflow follows the dam's height against the DEM's: section 2. How the SH "
+                "deposit in front of the dam depends on the scheme (central-upwind, the default, keeps a dead zone "
+                "at rest that drains slowly round the dam's sides; TVD-NOC's creeps at a few cm/s and drains "
+                "within seconds) and on the grid: docs/savage-hutter.md, \"The dead zone in front of the dam\".",
                 ""] + figs
 
 
