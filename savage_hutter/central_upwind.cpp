@@ -51,7 +51,9 @@ void reconstruct(const Model& m, View w, Scratch& sc) {
   const double dry = m.p.dry_depth;
 #pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
   for (long iy = 1; iy < ny - 1; ++iy)
-    for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+    for (std::size_t ix = visited(sc.stage_rows, iy, 1, m.nx - 1).begin,
+                     end = visited(sc.stage_rows, iy, 1, m.nx - 1).end;
+         ix < end; ++ix) {
       const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
       const std::uint8_t f = m.primary.source[k];
       if (dry_neighbourhood(w.h, k, m.nx)) {
@@ -116,11 +118,16 @@ State face_flux(const Model& m, View w, const Scratch& sc, std::size_t a, std::s
 void central_upwind_rhs(const Model& m, const double* y, Scratch& sc, double* dwdt) {
   const std::size_t n = m.cells();
   const View w{y, y + n, y + 2 * n};
+  // Only the columns near material (rows.hpp): outside them every scratch array already holds
+  // what a visit would write, and the tendency is zero.
+  update_rows(sc.stage_rows, w.h, w.hu, w.hv, stage_reach);
   reconstruct(m, w, sc);
   const long ny = static_cast<long>(m.ny);
 #pragma omp parallel for schedule(static) if (m.cells() > parallel_cells)
   for (long iy = 1; iy < ny - 1; ++iy)
-    for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+    for (std::size_t ix = visited(sc.stage_rows, iy, 1, m.nx - 1).begin,
+                     end = visited(sc.stage_rows, iy, 1, m.nx - 1).end;
+         ix < end; ++ix) {
       const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
       const State f = ix + 2 < m.nx ? face_flux(m, w, sc, k, k + 1, false) : State{};
       const State g = static_cast<std::size_t>(iy) + 2 < m.ny ? face_flux(m, w, sc, k, k + m.nx, true) : State{};
@@ -133,8 +140,14 @@ void central_upwind_rhs(const Model& m, const double* y, Scratch& sc, double* dw
       [&](const auto& law) {
         double out = 0;
 #pragma omp parallel for schedule(static) reduction(+ : out) if (m.cells() > parallel_cells)
-        for (long iy = 1; iy < ny - 1; ++iy)
-          for (std::size_t ix = 1; ix + 1 < m.nx; ++ix) {
+        for (long iy = 1; iy < ny - 1; ++iy) {
+          const Span span = visited(sc.stage_rows, iy, 1, m.nx - 1);
+          const std::size_t row = m.index(0, static_cast<std::size_t>(iy));
+          for (std::size_t c = 0; c < 3; ++c) {  // no material near: no tendency
+            std::fill(dwdt + c * n + row, dwdt + c * n + row + span.begin, 0.0);
+            std::fill(dwdt + c * n + row + span.end, dwdt + c * n + row + m.nx, 0.0);
+          }
+          for (std::size_t ix = span.begin; ix < span.end; ++ix) {
             const std::size_t k = m.index(ix, static_cast<std::size_t>(iy));
             double d[3] = {0, 0, 0};
             if (m.kind[k] == cell_fluid) {
@@ -157,6 +170,7 @@ void central_upwind_rhs(const Model& m, const double* y, Scratch& sc, double* dw
             }
             dwdt[k] = d[0], dwdt[n + k] = d[1], dwdt[2 * n + k] = d[2];
           }
+        }
         outflow = out;
       },
       m.p.friction);

@@ -34,6 +34,7 @@ struct Scratch {
   std::vector<double> give[4], take[4];
   std::vector<std::uint8_t> exchange;  // per staggered cell: held cells exchange through it (rest.hpp)
   Rows rows;                           // the columns a step visits (rows.hpp); every cell unless the scheme updates it
+  Rows stage_rows;                     // central-upwind: the columns each right-hand side visits (rows.hpp)
 };
 
 // n = nx x ny cells of storage.
@@ -41,6 +42,7 @@ inline Scratch make_scratch(std::size_t nx, std::size_t ny) {
   const std::size_t n = nx * ny;
   Scratch s;
   s.rows = make_rows(nx, ny);
+  s.stage_rows = make_rows(nx, ny);
   for (int c = 0; c < 3; ++c) {
     s.ds[c].assign(n, 0.0);
     s.dy[c].assign(n, 0.0);

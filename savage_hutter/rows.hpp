@@ -21,12 +21,16 @@ namespace cf::sh {
 // it add (one face each: dam.hpp), so that the trace removal and the sinks after the step
 // (phases.hpp) see every cell with material too.
 inline constexpr std::size_t double_step_reach = 3, dam_phase_reach = 2;
+// Reach of one central-upwind right-hand side: a cell's tendency reads the fluxes of its faces,
+// a face flux the two cells' reconstructions, a reconstruction the cell's neighbours (+-1 each).
+inline constexpr std::size_t stage_reach = 2;
 
 struct Rows {
   std::size_t nx = 0, ny = 0;
   std::vector<std::size_t> lo, hi;            // this step's visited columns [lo, hi) per row
   std::vector<std::size_t> near_lo, near_hi;  // the last step's `near` range
   std::vector<std::size_t> first, last;       // per row: the non-zero columns [first, last)
+  bool every_column = false;                  // visit every cell, always (the tests' reference)
 };
 
 // `near` of the last step the whole grid, so that the first step visits every cell.
@@ -56,6 +60,12 @@ inline bool nonzero(double x) {
 inline void update_rows(Rows& r, const double* h, const double* hu, const double* hv,
                         std::size_t reach = double_step_reach) {
   const std::size_t nx = r.nx, ny = r.ny;
+  if (r.every_column) {
+    visit_all_next(r);
+    r.lo = r.near_lo;
+    r.hi = r.near_hi;
+    return;
+  }
   for (std::size_t iy = 0; iy < ny; ++iy) {
     const std::size_t row = iy * nx;
     std::size_t a = 0;

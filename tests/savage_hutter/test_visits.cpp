@@ -59,6 +59,26 @@ TEST(Visits, SkippingDryColumnsGivesTheFullVisitToTheBit) {
   EXPECT_GT(compared, 3);
 }
 
+// The same for central-upwind, whose every right-hand side (three per step) visits only the
+// columns near its stage's material: against every column in every one, 20 mm cells, 0.6 s.
+TEST(Visits, CentralUpwindSkippingDryColumnsGivesTheFullVisitToTheBit) {
+  auto t = default_at("96", "55", "central_upwind");
+  Solver fast = make_solver(t.c, t.s), full = make_solver(t.c, t.s);
+  full.scratch.stage_rows.every_column = true;
+  int compared = 0;
+  while (fast.t < 0.6) {
+    step(fast, 0.6);
+    step(full, 0.6);
+    ASSERT_EQ(fast.t, full.t);
+    if (fast.steps % 20 == 0) {
+      ASSERT_TRUE(same_bits(fast.w, full.w)) << "t = " << fast.t;
+      ++compared;
+    }
+  }
+  EXPECT_TRUE(same_bits(fast.w, full.w));
+  EXPECT_GT(compared, 3);
+}
+
 // 10 mm cells (above parallel_cells, so the rows are split) to 0.3 s: two threads, one.
 TEST(Visits, TwoThreadsGiveOneThreadsStateToTheBit) {
   auto t = default_at("192", "110");
