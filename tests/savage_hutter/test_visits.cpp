@@ -1,6 +1,6 @@
-// The NOC step's shortcuts change nothing: skipping the dry columns (rows.hpp) and splitting the
-// rows among threads (core/team.hpp) give the state of visiting every cell on one thread, to the
-// bit (docs/physics.md §3, "Dry regions").
+// The schemes' shortcuts change nothing: skipping the dry columns (rows.hpp; NOC's steps and
+// central-upwind's right-hand sides) and splitting NOC's rows among threads (core/team.hpp) give
+// the state of visiting every cell on one thread, to the bit (docs/physics.md §3, "Dry regions").
 #include <gtest/gtest.h>
 
 #include <atomic>
