@@ -39,32 +39,15 @@ TEST(Team, EveryThreadRunsEveryJobOnce) {
   for (long r : rows) EXPECT_EQ(r, 1);
 }
 
-// Through the impact on the dam and the first deposits (0.6 s on 20 mm cells: held cells, the
-// rest exchanges, the dam phase): the visited columns, or every column at every step.
-TEST(Visits, SkippingDryColumnsGivesTheFullVisitToTheBit) {
-  auto t = default_at("96", "55");
-  Solver fast = make_solver(t.c, t.s), full = make_solver(t.c, t.s);
-  int compared = 0;
-  while (fast.t < 0.6) {
-    step(fast, 0.6);
-    visit_all_next(full.scratch.rows);  // the step after sees the last one's range as the whole grid
-    step(full, 0.6);
-    ASSERT_EQ(fast.t, full.t);
-    if (fast.steps % 50 == 0) {
-      ASSERT_TRUE(same_bits(fast.w, full.w)) << "t = " << fast.t;
-      ++compared;
-    }
-  }
-  EXPECT_TRUE(same_bits(fast.w, full.w));
-  EXPECT_GT(compared, 3);
-}
+class Visits : public ::testing::TestWithParam<std::string> {};
 
-// The same for central-upwind, whose every right-hand side (three per step) visits only the
-// columns near its stage's material: against every column in every one, 20 mm cells, 0.6 s.
-TEST(Visits, CentralUpwindSkippingDryColumnsGivesTheFullVisitToTheBit) {
-  auto t = default_at("96", "55", "central_upwind");
+// Through the impact on the dam and the first deposits (0.6 s on 20 mm cells: held cells, the
+// rest exchanges, the dam phase): the visited columns, or every column always (NOC's steps,
+// central-upwind's right-hand sides, three per step).
+TEST_P(Visits, SkippingDryColumnsGivesTheFullVisitToTheBit) {
+  auto t = default_at("96", "55", GetParam());
   Solver fast = make_solver(t.c, t.s), full = make_solver(t.c, t.s);
-  full.scratch.stage_rows.every_column = true;
+  full.scratch.rows.every_column = full.scratch.stage_rows.every_column = true;
   int compared = 0;
   while (fast.t < 0.6) {
     step(fast, 0.6);
@@ -79,8 +62,10 @@ TEST(Visits, CentralUpwindSkippingDryColumnsGivesTheFullVisitToTheBit) {
   EXPECT_GT(compared, 3);
 }
 
+INSTANTIATE_TEST_SUITE_P(BothSchemes, Visits, ::testing::Values("noc", "central_upwind"));
+
 // 10 mm cells (above parallel_cells, so the rows are split) to 0.3 s: two threads, one.
-TEST(Visits, TwoThreadsGiveOneThreadsStateToTheBit) {
+TEST(Threads, TwoThreadsGiveOneThreadsStateToTheBit) {
   auto t = default_at("192", "110");
   Solver one = make_solver(t.c, t.s), two = make_solver(t.c, t.s);
   one.team = std::make_unique<Team>(1);
