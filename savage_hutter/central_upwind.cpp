@@ -3,7 +3,8 @@
 #include <arkode/arkode_butcher.h>
 #include <arkode/arkode_erkstep.h>
 #include <fmt/format.h>
-#include <nvector/nvector_serial.h>
+#include <nvector/nvector_openmp.h>
+#include <omp.h>
 #include <sundials/sundials_context.h>
 
 #include <algorithm>
@@ -220,8 +221,9 @@ void check(int flag, const char* what) {
 Arkode make_arkode(const Model& m, Fields& w, Scratch& sc) {
   Arkode a(new ArkodeState);
   check(SUNContext_Create(nullptr, &a->ctx), "SUNContext_Create");
-  a->y = N_VMake_Serial(static_cast<sunindextype>(w.data.size()), w.data.data(), a->ctx);
-  if (!a->y) throw RunError("SUNDIALS: N_VMake_Serial failed");
+  // ARKODE's vector work (the stage sums, its weights and norms) on the solver's threads too.
+  a->y = N_VMake_OpenMP(static_cast<sunindextype>(w.data.size()), w.data.data(), omp_get_max_threads(), a->ctx);
+  if (!a->y) throw RunError("SUNDIALS: N_VMake_OpenMP failed");
   a->mem = ERKStepCreate(rhs, 0.0, a->y, a->ctx);
   if (!a->mem) throw RunError("SUNDIALS: ERKStepCreate failed");
   // SSP-RK3 (Shu & Osher 1988): c = {0, 1, 1/2}, A = {0,0,0; 1,0,0; 1/4,1/4,0}, b = {1/6, 1/6, 2/3},
