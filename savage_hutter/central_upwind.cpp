@@ -175,13 +175,10 @@ void central_upwind_rhs(const Model& m, const double* y, Scratch& sc, double* dw
         outflow = out;
       },
       m.p.friction);
-  for (std::size_t ix = 0; ix < m.nx; ++ix) {  // the padding rows
+  for (std::size_t ix = 0; ix < m.nx; ++ix) {  // the padding rows (the rows' fills above cover their end columns)
     for (std::size_t iy : {std::size_t{0}, m.ny - 1})
       for (std::size_t c = 0; c < 3; ++c) dwdt[c * n + m.index(ix, iy)] = 0.0;
   }
-  for (std::size_t iy = 0; iy < m.ny; ++iy)
-    for (std::size_t ix : {std::size_t{0}, m.nx - 1})
-      for (std::size_t c = 0; c < 3; ++c) dwdt[c * n + m.index(ix, iy)] = 0.0;
   dwdt[3 * n] = outflow;
 }
 
