@@ -94,7 +94,7 @@ constexpr KeySpec keys[] = {
      .range = Range::closed(0.0, 1.0),
      .meaning = "PFC local damping, 0 for gravity-driven flow (paper §3)"},
     {.name = "time_step_fraction",
-     .number = 0.05,
+     .number = default_time_step_fraction,
      .range = Range::closed(1e-4, 0.2),
      .meaning = "automatic step as a fraction of the smallest contact time t_c = pi sqrt(m*/k_n)"},
     {.name = "time_step",

@@ -10,6 +10,9 @@
 
 namespace cf::dem {
 
+// The automatic step, as a fraction of the smallest contact time (docs/physics.md §2 "Time step").
+inline constexpr double default_time_step_fraction = 0.1;
+
 enum class RestitutionModel { exact, paper };
 enum class Engine { chuteflow, lammps };  // dem.engine: ours, or LAMMPS with MPI (docs/scale-out.md)
 
@@ -32,10 +35,10 @@ struct Settings {
   double rolling_friction = 0.0;                               // mu_r, dimensionless: torque model (P9) and EPSD
   std::size_t rolling_resistance = RollingResistances::index<NoRollingResistance>;  // in RollingResistances
   double rolling_damping = 0.0;                                                     // eta_r of the EPSD rolling dashpot
-  double local_damping = 0.0;        // PFC local damping, 0 for gravity-driven flow (paper §3)
-  double time_step = 0.0;            // s; 0 = automatic
-  double time_step_fraction = 0.05;  // of the smallest contact time
-  long threads = 0;                  // 0 = all cores
+  double local_damping = 0.0;                              // PFC local damping, 0 for gravity-driven flow (paper §3)
+  double time_step = 0.0;                                  // s; 0 = automatic
+  double time_step_fraction = default_time_step_fraction;  // of the smallest contact time
+  long threads = 0;                                        // 0 = all cores
   Engine engine = Engine::chuteflow;
   long ranks = 1;  // MPI ranks of a LAMMPS run
   // Neighbour list and release (docs/case-files.md).

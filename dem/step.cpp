@@ -396,8 +396,8 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt, bool audit) {
     nl.sphere[i] = {p.position[i], p.radius[i]};
     const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
     StarMotion& star = p.star[i];
-    star.velocity = p.velocity[i] + dv;
-    star.omega = p.omega[i] + dw;
+    star.velocity = p.velocity[i];
+    star.omega = p.omega[i];
     star.mass = p.mass[i];
     if constexpr (Sleep) star.motion = v2;
     if (!(v2 == v2)) bad = true;
@@ -416,14 +416,12 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt, bool audit) {
 void compute_forces(System& s) {
   Particles& p = s.p;
   const std::size_t n = p.size();
-  const double h = 0.5 * s.model.dt;
   if (s.nl.start.size() != n + 1) build_neighbours(s);
   s.nl.sphere.resize(n);
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
     s.nl.sphere[i] = {p.position[i], p.radius[i]};
-    p.star[i] = {p.velocity[i] + (h * p.inv_mass[i]) * p.force[i], p.omega[i] + (h * p.inv_inertia[i]) * p.torque[i],
-                 p.mass[i],
+    p.star[i] = {p.velocity[i], p.omega[i], p.mass[i],
                  dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i]};
     if (p.asleep[i] != state_awake) p.star[i] = {V3{}, V3{}, p.mass[i], 0.0};  // at rest
   }

@@ -22,12 +22,12 @@ inline constexpr int max_wall_contacts = 3;
 inline constexpr int no_partner = INT_MIN;
 enum WallId : int { wall_surface = -1, wall_side_plus = -2, wall_side_minus = -3, wall_dam = -4, wall_cap = -5 };
 
-// Velocities at which the forces are evaluated: the half-step velocity of Verlet advanced by
-// the last force over half a step, v* = v(n+1/2) + dt/2 F(n)/m, so the dashpots see v(n+1)
-// to O(dt^2) (with v(n+1/2) the restitution of a strongly damped contact is off by 4 %); with
-// the mass and the motion |v|^2 + r^2 |omega|^2 of v(n+1/2) (what the sleep test reads of a
-// partner, docs/physics.md §2 "Sleeping") beside them: all a pair needs of a touching partner in
-// one 64-byte line.
+// Velocities at which the forces are evaluated: the half-step velocities of velocity Verlet,
+// v(n+1/2) and omega(n+1/2), as LAMMPS's gran/hooke/history takes them. The incremental springs
+// then advance by dt v(n+1/2), as the positions do (second order, no numerical damping); the
+// dashpots lag half a step (docs/physics.md §2 "Time step"). With them the mass and the motion
+// |v|^2 + r^2 |omega|^2 (what the sleep test reads of a partner, docs/physics.md §2 "Sleeping"):
+// all a pair needs of a touching partner in one 64-byte line.
 struct alignas(64) StarMotion {
   V3 velocity, omega;
   double mass;
@@ -36,7 +36,7 @@ struct alignas(64) StarMotion {
 
 struct Particles {
   std::vector<V3> position, velocity, omega, force, torque;
-  std::vector<StarMotion> star;                             // v*, omega* and mass, refreshed by the drift
+  std::vector<StarMotion> star;                             // v, omega at n+1/2 and mass, by the drift
   std::vector<double> radius, mass, inv_mass, inv_inertia;  // inv_inertia = 0 blocks rotation
   std::vector<int> id;
   std::vector<signed char> active;  // 0 once removed at the chute end

@@ -43,10 +43,10 @@ TEST(Cli, CheckPrintsTheDerivedQuantitiesForEveryCase) {
     const bool plane = r.out.find("shape                          plane") != std::string::npos;  // cases/repose.toml
     EXPECT_EQ(r.out.find("transition radius") != std::string::npos, !plane) << e.path() << r.out;
   }
-  // The paper's parameters: t_c = 6.3e-4 s, automatic step about 3e-5 s (docs/physics.md §2).
+  // The paper's parameters: t_c = 6.3e-4 s, automatic step t_c / 10 (docs/physics.md §2).
   const Result r = run("check");
   EXPECT_NE(r.out.find("6.32e-04 s"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("3.16e-05 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("6.32e-05 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("R = l2 / zeta0 = 209.8 mm"), std::string::npos) << r.out;
   EXPECT_NE(run("check " CHUTEFLOW_SOURCE_DIR "/cases/chiou45_P2_h20.toml").out.find("183.3 mm"), std::string::npos);
 }

@@ -145,11 +145,11 @@ TEST(Hostile, MessagesNameTheRealCause) {
   // A 20-digit count was clamped to 9223372036854775807 silently.
   const std::string count = error_of({"release.particles=99999999999999999999"});
   EXPECT_NE(count.find("beyond the range of a 64-bit integer"), std::string::npos) << count;
-  // "(0 chooses 1e+300 s)": the automatic step is the fraction of the contact time, 0.05 t_c =
-  // 0.05 pi sqrt(m*/k_n) = 3.2e-05 s for the 4 mm spheres at 1200 N/m.
+  // "(0 chooses 1e+300 s)": the automatic step is the fraction of the contact time, 0.1 t_c =
+  // 0.1 pi sqrt(m*/k_n) = 6.3e-05 s for the 4 mm spheres at 1200 N/m.
   const std::string step = error_of({"dem.time_step=0.5"});
   EXPECT_EQ(step.find("0 chooses 0.5"), std::string::npos) << step;
-  EXPECT_NE(step.find("0 chooses 3.1"), std::string::npos) << step;
+  EXPECT_NE(step.find("0 chooses 6.32e-05"), std::string::npos) << step;
   EXPECT_NE(error_of({"dem.time_step=1e300"}).find("--set dem.time_step"), std::string::npos);
   // A max_speed stop blamed "the contact stiffness or time step".
   const fs::path out = fresh_dir("max-speed");

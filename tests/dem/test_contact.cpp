@@ -2,6 +2,9 @@
 // particle and particle-wall), friction on an inclined plane, the rolling constraint, local damping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "helpers.hpp"
 
 namespace cf::dem {
@@ -73,11 +76,15 @@ TEST(Restitution, NoTensionFormulaMatchesTheReferenceTable) {
   for (double e : {0.2, 0.3, 0.75, 0.95, 0.999}) EXPECT_NEAR(no_tension_restitution(exact_damping_ratio(e)), e, 1e-12);
 }
 
+// The contacts see the half-step velocities (docs/physics.md §2 "Time step"), so the dashpots
+// lag half a step and the restitution's error is first order, O(eta omega dt): at the automatic
+// step t_c / 10 it is 0.2 % for e = 0.75 and 0.7 % for 0.95, but 3.7 % at t_c / 20 for the strongly
+// damped e = 0.3, which needs t_c / 100 (0.7 %). Tolerance 1 % of e.
+double impact_fraction(double e) { return e < 0.5 ? 0.01 : default_time_step_fraction; }
+
 TEST(Restitution, HeadOnImpactsRestituteTheInputWithExactDamping) {
   for (double e : {0.3, 0.75, 0.95}) {
-    // Verlet's error is O(dt^2): at the automatic step t_c / 20 it is 0.4 % for e = 0.75 and
-    // 0.1 % for 0.95, but 1.9 % for the strongly damped e = 0.3, which needs t_c / 50 (0.3 %).
-    const double fraction = e < 0.5 ? 0.02 : 0.05;
+    const double fraction = impact_fraction(e);
     const Impact pp = particle_impact(linear_model(e, 0.5), fraction);
     EXPECT_NEAR(pp.restitution, e, 0.01 * e) << "particle-particle, e = " << e;
     const Impact pw = wall_impact(linear_model(e, 0.5), fraction);
@@ -88,7 +95,7 @@ TEST(Restitution, HeadOnImpactsRestituteTheInputWithExactDamping) {
 TEST(Restitution, PaperDampingRestitutesTheNoTensionPrediction) {
   for (double e : {0.3, 0.75, 0.95}) {
     const double predicted = no_tension_restitution(damping_ratio_paper(e));
-    const double fraction = e < 0.5 ? 0.02 : 0.05;  // as above
+    const double fraction = impact_fraction(e);  // as above
     const Impact pp = particle_impact(linear_model(e, 0.5, RestitutionModel::paper), fraction);
     EXPECT_NEAR(pp.restitution, predicted, 0.01 * predicted) << "e = " << e;
     const Impact pw = wall_impact(linear_model(e, 0.5, RestitutionModel::paper), fraction);
@@ -100,11 +107,14 @@ TEST(Restitution, ContactDurationMatchesThePrediction) {
   const double r = 0.0025;
   for (double e : {0.3, 0.75, 0.95}) {
     const double eta = exact_damping_ratio(e);
-    // The zero crossings are interpolated linearly: error O(dt^2), far below 2 % at t_c / 20.
-    const Impact pp = particle_impact(linear_model(e, 0.5), 0.05);
+    // The lagging dashpot stiffens the contact by O(eta omega dt): at the automatic step t_c / 10
+    // the contact of e = 0.75 is 2.1 % short, at t_c / 20 0.9 %; e = 0.3 is 3.7 % short at t_c / 20
+    // and needs t_c / 100. The zero crossings are interpolated linearly, O(dt^2).
+    const double fraction = e < 0.5 ? 0.01 : 0.05;
+    const Impact pp = particle_impact(linear_model(e, 0.5), fraction);
     const double t_pp = no_tension_contact_duration(eta, std::sqrt(k_n / (0.5 * sphere_mass(r))));
     EXPECT_NEAR(pp.duration, t_pp, 0.02 * t_pp) << "e = " << e;
-    const Impact pw = wall_impact(linear_model(e, 0.5), 0.05);
+    const Impact pw = wall_impact(linear_model(e, 0.5), fraction);
     const double t_pw = no_tension_contact_duration(eta, std::sqrt(k_n / sphere_mass(r)));
     EXPECT_NEAR(pw.duration, t_pw, 0.02 * t_pw) << "e = " << e;
   }
@@ -160,6 +170,48 @@ TEST(Friction, RollsWithoutSlipAtFiveSevenths) {
   const Slide sl = on_incline(20.0, std::tan(zeta), true, 0.1, 0.3);
   const double a = 5.0 / 7.0 * 9.81 * std::sin(zeta);
   EXPECT_NEAR((sl.v2 - sl.v1) / 0.2, a, 0.01 * a);
+}
+
+// A 5 mm sphere resting on a level plane, without shear damping, is given 1 mm/s sideways: its
+// contact point u = v_x - r omega_y oscillates on the tangential spring (it sticks: the spring
+// force stays below a third of mu F_n) with omega_t^2 = 3.5 k_t / m (the spin adds 2.5 to 1/m).
+// The spring advances by dt u(n+1/2), as velocity Verlet advances positions, so the oscillation
+// keeps its amplitude and has the leapfrog's period 2 pi / omega_h, omega_h = (2/dt)
+// asin(omega_t dt/2) (docs/physics.md §2 "Time step"). Integrated with the velocity predicted to
+// the end of the step, it kept 0.25 % of its amplitude after nine periods, and its period was
+// 2.4 % short, at the default step (omega_t dt = 0.42). Tolerances: the period 2e-3 (the torque's
+// lever is r minus half the overlap, 3e-4 of r); the amplitude 3 % (a sampled peak misses the
+// true one by up to 1 - cos(omega_t dt / 2) = 2.2 %).
+TEST(TimeStep, TheTangentialSpringOscillatesAsVelocityVerletDoes) {
+  const Chute chute = plane_chute(0.0);
+  const Model m0 = linear_model(0.75, 0.5);
+  const double r = 0.0025, mass = sphere_mass(r);
+  for (double fraction : {0.05, default_time_step_fraction}) {
+    Model m = m0;
+    m.dt = step_for(0.5 * mass, fraction);  // the step of a 5 mm pair, as in a case
+    System s = make_system(chute, m);
+    s.walls.surface = true;
+    s.p.add({0.5, 0.0, r - mass * 9.81 / k_n}, r, density);
+    s.p.velocity[0] = {0.001, 0.0, 0.0};
+    start(s);
+    const double omega_t = std::sqrt(3.5 * k_n / mass);
+    const double omega_h = 2.0 / m.dt * std::asin(0.5 * omega_t * m.dt);
+    const double period = 2.0 * std::numbers::pi / omega_h;
+    std::vector<double> up;  // upward zero crossings of u
+    double first_peak = 0.0, last_peak = 0.0, u_old = 0.001;
+    while (up.size() < 10) {
+      step(s);
+      const double u = s.p.velocity[0].x - r * s.p.omega[0].y;
+      if (u_old < 0 && u >= 0) up.push_back(s.time - m.dt * u / (u - u_old));
+      if (up.empty()) first_peak = std::max(first_peak, std::abs(u));
+      if (up.size() == 9) last_peak = std::max(last_peak, std::abs(u));
+      u_old = u;
+      ASSERT_LT(s.time, 20 * period) << "no oscillation at fraction " << fraction;
+    }
+    EXPECT_NEAR((up.back() - up.front()) / 9.0, period, 2e-3 * period) << "fraction " << fraction;
+    EXPECT_GT(last_peak, 0.97 * first_peak) << "fraction " << fraction;
+    EXPECT_LT(last_peak, 1.03 * first_peak) << "fraction " << fraction;
+  }
 }
 
 TEST(Rolling, ConstraintDecaysOmegaAsKLambdaToTheTOverLambda) {

@@ -30,6 +30,9 @@ Sleep test_sleep() { return {true, 1e-3, 0.1 * 9.81, 1000, 5}; }
 // few hundred steps.
 System spheres_on_plane(const Chute& chute, const std::vector<std::pair<double, double>>& at) {
   Model m = linear_model(0.5, 0.5);
+  // The cases' shear damping: without it a stuck tangential spring rings for ever (velocity
+  // Verlet does not damp it, docs/physics.md §2 "Time step") and nothing could fall asleep.
+  m.particle.shear_damping_ratio = m.wall.shear_damping_ratio = Settings{}.shear_damping_ratio;
   m.dt = step_for(0.5 * sphere_mass(r));
   m.sleep = test_sleep();
   System s = make_system(chute, m);
