@@ -214,7 +214,9 @@ TEST(Faults, OneWriterPerRunDirectory) {
   EXPECT_TRUE(fs::exists(d / "sh.nc"));
   EXPECT_FALSE(fs::exists(lock));
   // A real owner: a DEM in progress holds the directory against a paired run.
-  const pid_t dem = start({"dem", "--out", d.string(), "--set", "output.end_time=30", "--set", "release.particles=20"},
+  // (Twenty particles are at rest within a second; output.stop_at_rest would end the run then.)
+  const pid_t dem = start({"dem", "--out", d.string(), "--set", "output.end_time=30", "--set", "release.particles=20",
+                           "--set", "output.stop_at_rest=false"},
                           d / "dem.out");
   ASSERT_TRUE(wait_for([&] { return fs::exists(lock) || gone(dem); }, 60));
   r = run("paired --out " + d.string() + tiny);
@@ -231,9 +233,9 @@ TEST(Faults, SolversDieWithTheirPairedParent) {
   const fs::path d = fresh_dir("orphan");
   // A DEM of 1000 s simulated time (minutes of wall time): still running when its parent is
   // killed, and long after the wait below unless it is stopped.
-  const pid_t paired =
-      start({"paired", "--out", d.string(), "--set", "output.end_time=1000", "--set", "release.particles=20"},
-            d / "paired.out");
+  const pid_t paired = start({"paired", "--out", d.string(), "--set", "output.end_time=1000", "--set",
+                              "release.particles=20", "--set", "output.stop_at_rest=false"},
+                             d / "paired.out");
   std::vector<pid_t> kids;
   auto dem_started = [&] {
     kids = children_of(paired);

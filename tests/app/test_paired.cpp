@@ -259,7 +259,10 @@ TEST(Child, ExitCodesAndStopForwarding) {
 TEST(Child, AStoppedSolverExits130AndKeepsItsFiles) {
   const fs::path d = fresh_dir("stopped");
   const std::string exe = CHUTEFLOW_EXE;
-  const std::vector<std::string> long_run = {"--set", "output.end_time=100", "-q"};
+  // Twenty particles come to rest within a second, and a run at rest ends early with exit 0
+  // (output.stop_at_rest): switched off, so that the child is still running when it is stopped.
+  const std::vector<std::string> long_run = {"--set", "output.end_time=1000", "--set", "output.stop_at_rest=false",
+                                             "-q"};
   auto argv = [&](const std::string& cmd, std::vector<std::string> extra) {
     std::vector<std::string> a = {exe, cmd, "--out", d.string()};
     a.insert(a.end(), long_run.begin(), long_run.end());
@@ -267,7 +270,7 @@ TEST(Child, AStoppedSolverExits130AndKeepsItsFiles) {
     return a;
   };
   // Each is stopped once it is in its time loop (its handler installed): the DEM has written
-  // settled.nc, the SH model has its (temporary) sh.nc open; both are then far from t = 100 s.
+  // settled.nc, the SH model has its (temporary) sh.nc open; both are then far from t = 1000 s.
   auto has = [&](const std::string& part) {
     for (const auto& e : fs::directory_iterator(d))
       if (e.path().filename().string().find(part) != std::string::npos) return true;
