@@ -142,6 +142,7 @@ constexpr KeySpec keys[] = {
      .meaning = "a faster particle (or NaN) stops the run with exit 3"},
     {.name = "sleep",
      .type = boolean,
+     .number = default_sleep,
      .meaning = "particles at rest fall asleep (not integrated, their resting contacts frozen) until a moving "
                 "particle touches them (docs/physics.md §2 Sleeping); the settling never sleeps"},
 };

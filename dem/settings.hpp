@@ -12,6 +12,8 @@ namespace cf::dem {
 
 // The automatic step, as a fraction of the smallest contact time (docs/physics.md §2 "Time step").
 inline constexpr double default_time_step_fraction = 0.1;
+// Particles at rest fall asleep in the flow (docs/physics.md §2 "Sleeping").
+inline constexpr bool default_sleep = true;
 
 enum class RestitutionModel { exact, paper };
 enum class Engine { chuteflow, lammps };  // dem.engine: ours, or LAMMPS with MPI (docs/scale-out.md)
@@ -47,7 +49,7 @@ struct Settings {
   double settle_max_time = 3.0;   // s of simulated settling at most
   double grow_time = 0.1;         // s: inserted particles grow to full size (friction off)
   double max_speed = 50.0;        // m/s: a faster particle stops the run (exit 3)
-  bool sleep = false;             // dem.sleep: particles at rest fall asleep in the flow
+  bool sleep = default_sleep;     // dem.sleep: particles at rest fall asleep in the flow
   // Derived: normal damping ratio (linear: eta_n; Hertz-Mindlin: beta).
   double normal_damping_ratio = 0.0;
 };
