@@ -144,7 +144,8 @@ constexpr KeySpec keys[] = {
      .type = boolean,
      .number = default_sleep,
      .meaning = "particles at rest fall asleep (not integrated, their resting contacts frozen) until a moving "
-                "particle touches them (docs/physics.md §2 Sleeping); the settling never sleeps"},
+                "particle touches them (docs/physics.md §2 Sleeping); the settling never sleeps, nor does engine = "
+                "\"lammps\""},
 };
 
 }  // namespace
