@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# chuteflow and LAMMPS side by side on the same problem (issue #4; docs/performance.md, DEM benchmarks):
+# chuteflow and LAMMPS side by side on the same problem (issue #4; docs/performance.md, the table of issue #23):
 # the default case's settled cap (18,462 spheres of 4-6 mm, density 2900, k_n = k_s = 1200 N/m,
 # e = 0.75, tan phi, tan delta, our automatic time step) just after the cap is lifted, on a
 # 40 degree incline given as tilted gravity over a floor plane with the 80 x 160 x 10 mm dam
