@@ -366,8 +366,15 @@ struct Drift {
   double vmax2;  // largest squared speed (NaN if any is NaN)
   bool moved;
 };
-// With `Sleep` a sleeper is skipped (its StarMotion frozen at rest the first time) and the
-// motion is stored for the sleep test; at an `audit`, the sleepers audited are set.
+// Particle i's StarMotion from its velocities as they stand; a sleeper's, at rest.
+StarMotion star_of(const Particles& p, std::size_t i) {
+  const V3 v = p.velocity[i], w = p.omega[i];
+  return {v, w, p.mass[i], dot(v, v) + dot(w, w) * p.radius[i] * p.radius[i]};
+}
+StarMotion star_at_rest(const Particles& p, std::size_t i) { return {V3{}, V3{}, p.mass[i], 0.0}; }
+
+// With `Sleep` a sleeper is skipped (its StarMotion frozen at rest the first time); the motion
+// is what the sleep test reads; at an `audit`, the sleepers audited are set.
 template <bool Sleep>
 Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt, bool audit) {
   const double h = 0.5 * dt;
@@ -384,22 +391,17 @@ Drift kick_drift_star(Particles& p, NeighbourList& nl, double dt, bool audit) {
     if (Sleep && audit) start_audit(p, i);
     if (Sleep && p.asleep[i] != state_awake) {
       if (p.asleep[i] == state_falling_asleep) {
-        p.star[i] = {V3{}, V3{}, p.mass[i], 0.0};
+        p.star[i] = star_at_rest(p, i);
         p.asleep[i] = state_asleep;
       }
       return;
     }
-    const V3 dv = (h * p.inv_mass[i]) * p.force[i], dw = (h * p.inv_inertia[i]) * p.torque[i];
-    p.velocity[i] += dv;
-    p.omega[i] += dw;
+    p.velocity[i] += (h * p.inv_mass[i]) * p.force[i];
+    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
     nl.sphere[i] = {p.position[i], p.radius[i]};
-    const double v2 = dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i];
-    StarMotion& star = p.star[i];
-    star.velocity = p.velocity[i];
-    star.omega = p.omega[i];
-    star.mass = p.mass[i];
-    if constexpr (Sleep) star.motion = v2;
+    p.star[i] = star_of(p, i);
+    const double v2 = p.star[i].motion;
     if (!(v2 == v2)) bad = true;
     vmax2 = std::max(vmax2, v2);
     if (have_reference) {
@@ -421,9 +423,7 @@ void compute_forces(System& s) {
 #pragma omp parallel for schedule(static) if (n > 1024)
   for (std::size_t i = 0; i < n; ++i) {
     s.nl.sphere[i] = {p.position[i], p.radius[i]};
-    p.star[i] = {p.velocity[i], p.omega[i], p.mass[i],
-                 dot(p.velocity[i], p.velocity[i]) + dot(p.omega[i], p.omega[i]) * p.radius[i] * p.radius[i]};
-    if (p.asleep[i] != state_awake) p.star[i] = {V3{}, V3{}, p.mass[i], 0.0};  // at rest
+    p.star[i] = p.asleep[i] != state_awake ? star_at_rest(p, i) : star_of(p, i);
   }
   evaluate_forces(s, false);
 }
