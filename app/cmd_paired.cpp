@@ -12,6 +12,7 @@ int run_paired(const CommonArgs& a) {
   req.overrides = a.overrides;
   req.dir = a.out_dir;
   req.closure = a.closure;
+  req.sh_from = a.sh_from;
   return paired_run(req, a.run_options());
 }
 

@@ -136,6 +136,10 @@ int main(int argc, char** argv) {
   paired->add_flag("--closure", args.closure,
                    "also fit the closure to the DEM (chuteflow closure) and run SH with it in DIR/closure/ (sh.nc, "
                    "compare.nc); the report compares both SH runs");
+  paired->add_option("--sh-from", args.sh_from,
+                     "take sh.nc from this run directory (hard-linked) when it holds a finished SH run of the same "
+                     "SH case, waiting for a run in progress there; else run the SH here (chuteflow sweep uses it "
+                     "for runs that differ only in [dem] keys)");
 
   std::string closure_dir;
   auto* closure = app.add_subcommand(

@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <ctime>
 #include <sstream>
+#include <thread>
 
 #include "app/child.hpp"
 #include "app/full_case.hpp"
@@ -127,8 +129,9 @@ std::string utc_now() {
   return stamp;
 }
 
-// DIR/run_times.toml: wall time of each part when it last ran (read by the report).
-void record_times(const fs::path& dir, const std::vector<Child>& ran) {
+// DIR/run_times.toml: wall time of each part when it last ran (read by the report); a part
+// taken from another run directory (--sh-from) records that directory as `taken_from`.
+void record_times(const fs::path& dir, const std::vector<Child>& ran, const fs::path& taken_from = {}) {
   const fs::path f = dir / "run_times.toml";
   TomlValue t = TomlTable{};
   std::error_code ec;
@@ -144,6 +147,7 @@ void record_times(const fs::path& dir, const std::vector<Child>& ran) {
     e["wall_seconds"] = c.wall_seconds;
     e["finished"] = utc_now();
     e["exit_code"] = static_cast<toml::integer>(c.exit_code);
+    if (!taken_from.empty()) e["taken_from"] = fs::relative(taken_from, dir).string();
     t.as_table()[c.label] = TomlValue(e);
   }
   t.as_table()["chuteflow"] = fmt::format("{} (git {})", CHUTEFLOW_VERSION, CHUTEFLOW_GIT_REVISION);
@@ -237,6 +241,47 @@ int closure_stage(const PairedRequest& req, const RunOptions& o, const Case& c) 
   return compare_stage(req, o, c, sub / "sh.nc", sub / "compare.nc", "compare_closure");
 }
 
+// --sh-from: what DIR/sh.nc of the other run directory offers this run.
+enum class ShFrom { taken, wait, absent };
+
+// Hard-link (else copy) the other directory's sh.nc over this one's when it is finished with
+// this case's SH (and, with --force, written after `since`: not a file the force is meant to
+// redo); `wait` while a run holds that directory.
+ShFrom take_sh_from(const PairedRequest& req, const Case& c, const RunOptions& o, fs::file_time_type since) {
+  const fs::path src = req.sh_from / "sh.nc", dest = req.dir / "sh.nc";
+  OutputState s = inspect_output(src, Output::sh, parse_stamp(c.resolved_text()), c.raw, c.output.end_time);
+  require_complete_status(s, src);
+  std::error_code ec;
+  const bool fresh = !o.force || fs::last_write_time(src, ec) >= since;
+  if (s.reusable() && fresh && !ec) {
+    const fs::path temp = nc::temporary_name(dest);
+    fs::create_hard_link(src, temp, ec);
+    if (ec) fs::copy_file(src, temp, fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::rename(temp, dest, ec);
+    if (!ec) {
+      o.log.info("sh: taking {} (the same SH case)", src.string());
+      Child taken;
+      taken.label = "sh";
+      taken.exit_code = 0;
+      record_times(req.dir, {taken}, req.sh_from);
+      return ShFrom::taken;
+    }
+    fs::remove(temp, ec);
+  }
+  return run_in_progress(req.sh_from) ? ShFrom::wait : ShFrom::absent;
+}
+
+// After the DEM: wait for the other directory's run to finish its SH; true when taken.
+bool wait_for_sh_from(const PairedRequest& req, const Case& c, const RunOptions& o, fs::file_time_type since) {
+  o.log.info("sh: waiting for {} (a run in progress there)", (req.sh_from / "sh.nc").string());
+  for (;;) {
+    const ShFrom f = take_sh_from(req, c, o, since);
+    if (f != ShFrom::wait) return f == ShFrom::taken;
+    if (o.should_stop()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+}
+
 }  // namespace
 
 void ensure_run_dir(const fs::path& dir) {
@@ -255,21 +300,41 @@ bool paired_complete(const fs::path& dir, const Case& c, bool with_report) {
 
 int paired_run(const PairedRequest& req, const RunOptions& o) {
   const FullCase fc = load_case(req.case_path, req.overrides);  // bad input: exit 2 before anything runs
+  std::error_code ec;
+  if (!req.sh_from.empty() && !fs::is_directory(req.sh_from, ec))
+    throw InputError(fmt::format("--sh-from {}: no such run directory", req.sh_from.string()));
   ensure_run_dir(req.dir);
   const Case& c = fc.base;
   const RunLock lock(req.dir, "paired", c.name, c.resolved_text());  // one writer: exit 2 if taken
   const Log& log = o.log;
   const PairedState st = inspect(req.dir, c);
-  const PairedPlan plan = plan_paired(st, o.force);
+  PairedPlan plan = plan_paired(st, o.force);
+  // --sh-from: take the other directory's SH, or wait for it after the DEM, or run it here.
+  const fs::file_time_type since = fs::file_time_type::clock::now();
+  const bool reuse_sh = !plan.run_sh;
+  bool wait_sh = false;
+  if (plan.run_sh && !req.sh_from.empty()) {
+    const ShFrom f = take_sh_from(req, c, o, since);
+    plan.run_sh = f == ShFrom::absent;
+    wait_sh = f == ShFrom::wait;
+  }
   if (!plan.run_dem)
     log.info("dem: reusing {}", (req.dir / "dem.nc").string());
   else if (st.dem.exists)
     log.info("dem: {} is {}", (req.dir / "dem.nc").string(), st.dem.why);
-  if (!plan.run_sh) log.info("sh: reusing {}", (req.dir / "sh.nc").string());
+  if (reuse_sh) log.info("sh: reusing {}", (req.dir / "sh.nc").string());
 
   std::vector<Child> solvers = start_solvers(plan, req, o, c);
   if (run_stage(std::move(solvers), req.dir, o) == exit_interrupted || o.should_stop())
     return interrupted(req.dir, log);
+  if (wait_sh && !wait_for_sh_from(req, c, o, since)) {
+    if (o.should_stop()) return interrupted(req.dir, log);
+    PairedPlan sh_only;
+    sh_only.run_sh = true;
+    log.info("sh: {} did not finish it; running here", req.sh_from.string());
+    if (run_stage(start_solvers(sh_only, req, o, c), req.dir, o) == exit_interrupted || o.should_stop())
+      return interrupted(req.dir, log);
+  }
 
   PairedState after = inspect(req.dir, c);
   require_finished(after.dem, "dem.nc");

@@ -35,6 +35,10 @@ struct PairedRequest {
   // After compare: `closure DIR` (DIR/closure.toml), then SH with it in DIR/closure/ (sh.nc,
   // sh.log) and its comparison with the DEM there (compare.nc); docs/closure.md.
   bool closure = false;
+  // Another run directory whose sh.nc this run may take instead of running the SH: hard-linked
+  // once it is finished there with this run's SH case (app/stamp.hpp), waited for while a run
+  // holds that directory's lock; the SH runs here when it is neither.
+  std::filesystem::path sh_from;
 };
 
 // Make DIR (and parents); InputError naming DIR if it exists and is not a directory.

@@ -112,6 +112,11 @@ std::string one_line(const std::string& text) {
 
 }  // namespace
 
+bool run_in_progress(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / lock_name, ec) && process_alive(read_holder(dir / lock_name).pid);
+}
+
 RunLock::RunLock(const fs::path& dir, std::string_view command, std::string_view case_name, std::string_view case_text)
     : file_(dir / lock_name) {
   const std::time_t now = std::time(nullptr);

@@ -28,6 +28,8 @@ class RunLock {
 };
 
 bool process_alive(long pid);
+// DIR/.chuteflow.lock names a live process: a run is writing into DIR now.
+bool run_in_progress(const std::filesystem::path& dir);
 // The pid in a temporary's name (.NAME.tmp-PID-N of nc::temporary_name, NAME.tmpPID of the
 // report scripts), 0 if the name is not a temporary's.
 long temporary_owner(const std::string& filename);

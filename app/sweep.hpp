@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/run_options.hpp"
+#include "core/toml_value.hpp"
 
 namespace cf::app {
 
@@ -58,9 +59,15 @@ int usable_cores();
 // The file name a value takes in a run directory name ([A-Za-z0-9.+-], others '_').
 std::string name_part(std::string_view text);
 
-// The `chuteflow paired` command line of one run in `dir` (this executable first).
+// The `chuteflow paired` command line of one run in `dir` (this executable first); `sh_from`, if
+// not empty, the run directory whose SH it takes (paired --sh-from).
 std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const std::filesystem::path& dir,
-                                     const std::vector<std::string>& cli, int dem_threads, bool force);
+                                     const std::vector<std::string>& cli, int dem_threads, bool force,
+                                     const std::filesystem::path& sh_from = {});
+
+// Per run, the first earlier run with the same SH case (every section but [dem] and [compare],
+// app/stamp.hpp), or -1: a sweep over [dem] keys runs the SH once and the other runs take it.
+std::vector<long> shared_sh_runs(const std::vector<TomlValue>& resolved, const std::vector<TomlValue>& raw);
 
 // jobs: paired runs at once (0: usable_cores() / dem.threads, one DEM thread each by default).
 int sweep_run(const Sweep& s, const std::filesystem::path& dir, const std::vector<std::string>& cli_overrides,

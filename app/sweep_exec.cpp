@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -12,6 +13,8 @@
 #include "app/full_case.hpp"
 #include "app/paired.hpp"
 #include "app/report_tool.hpp"
+#include "app/run_lock.hpp"
+#include "app/stamp.hpp"
 #include "app/summary.hpp"
 #include "app/sweep.hpp"
 #include "core/error.hpp"
@@ -97,8 +100,18 @@ void write_summary(const Sweep& s, const fs::path& dir, std::vector<RunRecord>& 
 
 }  // namespace
 
+std::vector<long> shared_sh_runs(const std::vector<TomlValue>& resolved, const std::vector<TomlValue>& raw) {
+  const StampRule rule = stamp_rule(Output::sh);
+  std::vector<long> from(resolved.size(), -1);
+  for (std::size_t i = 0; i < resolved.size(); ++i)
+    for (std::size_t j = 0; j < i && from[i] < 0; ++j)
+      if (from[j] < 0 && stamp_matches(resolved[j], resolved[i], raw[i], rule)) from[i] = static_cast<long>(j);
+  return from;
+}
+
 std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const fs::path& dir,
-                                     const std::vector<std::string>& cli, int dem_threads, bool force) {
+                                     const std::vector<std::string>& cli, int dem_threads, bool force,
+                                     const fs::path& sh_from) {
   std::vector<std::string> a = {self_exe().string(), "paired"};
   if (!s.base.empty()) a.push_back(s.base.string());
   a.insert(a.end(), {"--out", dir.string(), "-q"});
@@ -106,6 +119,7 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
   for (const auto& o : run.overrides) a.insert(a.end(), {"--set", o});
   for (const auto& o : cli) a.insert(a.end(), {"--set", o});
   if (force) a.push_back("--force");
+  if (!sh_from.empty()) a.insert(a.end(), {"--sh-from", sh_from.string()});
   return a;
 }
 
@@ -115,15 +129,19 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
   const Log& log = o.log;
   std::vector<RunRecord> rec;
   std::vector<std::size_t> todo;
+  std::vector<TomlValue> resolved, raw;  // per run, for shared_sh_runs
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const auto& run = s.runs[i];
     std::vector<std::string> ov = run.overrides;
     ov.insert(ov.end(), cli.begin(), cli.end());
     const FullCase fc = load_case(s.base.string(), ov);
+    resolved.push_back(parse_stamp(fc.base.resolved_text()));
+    raw.push_back(fc.base.raw);
     const bool finished = !o.force && paired_complete(dir / run.name, fc.base, true);
     rec.push_back({run.name, run.values, finished ? "done" : "not run", "", {}});
     if (!finished) todo.push_back(i);
   }
+  const std::vector<long> sh_from = shared_sh_runs(resolved, raw);
   const SweepSlots sl = sweep_slots(usable_cores(), todo.size(), requested_dem_threads(s, cli), jobs);
   log.info("sweep: {} runs ({} to do), {} at once with {} DEM thread{} each; output in {}", s.runs.size(), todo.size(),
            sl.jobs, sl.dem_threads, sl.dem_threads == 1 ? "" : "s", dir.string());
@@ -137,11 +155,22 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
       terminate_children(running);
     }
     while (!stopped && next < todo.size() && static_cast<int>(running.size()) < sl.jobs) {
-      const SweepRun& run = s.runs[todo[next++]];
+      const std::size_t i = todo[next];
+      const SweepRun& run = s.runs[i];
+      const fs::path shared = sh_from[i] < 0 ? fs::path{} : dir / s.runs[static_cast<std::size_t>(sh_from[i])].name;
+      // A run that takes its SH from one just started waits until that one holds its directory's
+      // lock, so that it waits for that SH instead of running its own (paired --sh-from).
+      const bool source_starting = !shared.empty() && !fs::exists(shared / lock_name) &&
+                                   std::any_of(running.begin(), running.end(), [&](const Child& c) {
+                                     return c.label == s.runs[static_cast<std::size_t>(sh_from[i])].name;
+                                   });
+      if (source_starting) break;
+      ++next;
       const fs::path rd = dir / run.name;
       fs::create_directories(rd);
       share_settled_cap(s, dir, rd);
-      running.push_back(spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force), rd / "paired.log"));
+      running.push_back(
+          spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force, shared), rd / "paired.log"));
     }
     poll_children(running);
     for (auto it = running.begin(); it != running.end();) {

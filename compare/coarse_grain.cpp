@@ -11,6 +11,28 @@ void Particles::resize(std::size_t count) {
   for (auto* v : {&s, &y, &n, &u, &v, &w, &mass, &radius, &force_s, &force_y, &force_n}) v->assign(count, 0.0);
 }
 
+void sort_by_cell(const Grid& g, Particles& p) {
+  const std::size_t count = p.size(), ns = g.ns(), ny = g.ny(), off = ns * ny;
+  const double width = g.dy * static_cast<double>(ny);
+  std::vector<std::size_t> key(count);
+  std::vector<int> start(off + 2, 0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double fs = std::floor(p.s[i] / g.ds), fy = std::floor((p.y[i] + 0.5 * width) / g.dy);
+    const bool on = fs >= 0.0 && fs < static_cast<double>(ns) && fy >= 0.0 && fy < static_cast<double>(ny);
+    key[i] = on ? static_cast<std::size_t>(fs) * ny + static_cast<std::size_t>(fy) : off;  // NaN: off
+    ++start[key[i] + 1];
+  }
+  for (std::size_t k = 0; k <= off; ++k) start[k + 1] += start[k];
+  std::vector<std::size_t> from(count);
+  for (std::size_t i = 0; i < count; ++i) from[static_cast<std::size_t>(start[key[i]]++)] = i;
+  std::vector<double> tmp(count);
+  for (auto* v : {&p.s, &p.y, &p.n, &p.u, &p.v, &p.w, &p.mass, &p.radius, &p.force_s, &p.force_y, &p.force_n}) {
+    if (v->size() != count) continue;
+    for (std::size_t k = 0; k < count; ++k) tmp[k] = (*v)[from[k]];
+    v->swap(tmp);
+  }
+}
+
 void ColumnSums::resize(std::size_t cells) {
   for (auto* v : {&mass, &mom_s, &mom_y, &mom_n, &force_s, &force_y, &force_n, &mass_n}) v->assign(cells, 0.0);
 }

@@ -37,6 +37,11 @@ struct Particles {
   void resize(std::size_t n);
 };
 
+// Reorder the particles by their cell of g (s-cell slowest, then y-cell; off the grid last), so
+// that the sums below read the particles and write the cells in memory order. Sums over cells
+// are the same to round-off in any order.
+void sort_by_cell(const Grid& g, Particles& p);
+
 // Lab-frame positions and velocities -> chute frame, exactly (Chute::to_chute at the particle,
 // then the velocity's components in the local basis at the particle's own s). Writes s, y, n,
 // u, v, w of `out` (resized to the input length).

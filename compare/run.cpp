@@ -65,6 +65,9 @@ struct Work {
   ShFields sh;
   Discrepancy disc;
   Profiles profiles;
+  // The DEM record the fields above hold: a record held past the DEM's rest (match_times) is
+  // coarse-grained once.
+  std::size_t dem_record = static_cast<std::size_t>(-1);
 };
 
 // Wall time spent in each phase, s.
@@ -87,6 +90,7 @@ class Stopwatch {
 
 void coarse_grain_snapshot(const Grid& g, const Chute& chute, const Settings& s, const MaterialParams& material,
                            Work& w) {
+  sort_by_cell(g, w.particles);
   kernel_weights(g, {s.kernel, s.width}, w.particles, w.weights);
   column_sums(g, w.particles, w.weights, w.columns);
   w.layers.resize(g.ns() * g.ny(), static_cast<std::size_t>(s.layers));
@@ -116,10 +120,13 @@ void compare_record(const Context& x, std::size_t r, std::size_t k, double t, Sh
                     PhaseTimes& phases, nc::Writer& out) {
   const Grid& g = x.sh.grid;
   Stopwatch clock;
-  read_snapshot(x.dem, x.chute, k, w.particles);
-  phases.read_dem += clock.lap();
-  coarse_grain_snapshot(g, x.chute, x.s, x.dem.kase.material, w);
-  phases.coarse_grain += clock.lap();
+  if (k != w.dem_record) {
+    read_snapshot(x.dem, x.chute, k, w.particles);
+    phases.read_dem += clock.lap();
+    coarse_grain_snapshot(g, x.chute, x.s, x.dem.kase.material, w);
+    phases.coarse_grain += clock.lap();
+    w.dem_record = k;
+  }
   w.sh = sh_at.at(t);
   phases.read_sh += clock.lap();
   sh_froude(g, x.chute, x.s.wet_depth, w.sh);

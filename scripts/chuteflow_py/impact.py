@@ -71,8 +71,9 @@ def upstream_state(run, model, band=APPROACH):
     if not run.has("compare", hv, uv):
         raise Missing(f"{hv}, {uv} in compare.nc")
     i_s, iy = upstream_cells(run, band)
-    h = run.var("compare", hv)[:, iy][:, :, i_s]
-    u = run.var("compare", uv)[:, iy][:, :, i_s]
+    band_cells = (slice(None), iy, i_s)  # read the band alone, not the whole (time, y, s) field
+    h = run.var("compare", hv, band_cells)
+    u = run.var("compare", uv, band_cells)
     h = np.where(np.isfinite(h) & (h > 0), h, 0.0)
     u = np.where(np.isfinite(u), u, 0.0)
     hsum = h.sum(axis=(1, 2))

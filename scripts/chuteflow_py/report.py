@@ -70,7 +70,8 @@ def sec_case(run):
               run.files[n].getncattr("history") if "history" in run.files[n].ncattrs() else "")
              for n in ("dem", "sh", "compare") if n in run.files]
     parts.append("<h3>Versions</h3>" + table(vrows, ["file", "written by", "history"]))
-    trows = [(k, f"{v['wall_seconds']:.1f} s" if finite(v.get("wall_seconds")) else "not recorded",
+    trows = [(k, f"none: taken from {v['taken_from']}" if v.get("taken_from")
+              else f"{v['wall_seconds']:.1f} s" if finite(v.get("wall_seconds")) else "not recorded",
               v.get("finished", "") or "not recorded")
              for k, v in run.times_file.items() if isinstance(v, dict)]
     parts.append("<h3>Run times (wall clock)</h3>" + (table(trows, ["part", "wall time", "finished"]) if trows
@@ -302,10 +303,11 @@ def sec_profiles(run):
     min_speed = run.get("compare", "min_speed", 0.05)
     pu, pn = run.var("compare", "profile_u"), run.var("compare", "profile_n")
     rho = run.var("compare", "profile_density") if run.has("compare", "profile_density") else np.ones_like(pu)
-    hd, ud = run.var("compare", "h_dem")[:, j, :], run.var("compare", "u_dem")[:, j, :]
-    alpha_f = run.var("compare", "alpha_dem")[:, j, :] if run.has("compare", "alpha_dem") else None
+    line = (slice(None), j, slice(None))  # the centre line, read alone (not the whole (time, y, s) field)
+    hd, ud = run.var("compare", "h_dem", line), run.var("compare", "u_dem", line)
+    alpha_f = run.var("compare", "alpha_dem", line) if run.has("compare", "alpha_dem") else None
     sh = run.has("compare", "u_sh", "h_sh")
-    hs, us = (run.var("compare", "h_sh")[:, j, :], run.var("compare", "u_sh")[:, j, :]) if sh else (None, None)
+    hs, us = (run.var("compare", "h_sh", line), run.var("compare", "u_sh", line)) if sh else (None, None)
     fig, axes = plt.subplots(1, len(st), figsize=(4 * len(st), 3.6), squeeze=False)
     rows, notes = [], []
     for k, sk in enumerate(st):

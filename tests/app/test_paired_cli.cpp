@@ -149,3 +149,37 @@ TEST(PairedCli, ASweepOverTheDamSettlesTheCapOnce) {
   EXPECT_NE(cf::nc::Reader(e / "dem.nc").att_text("release"), cf::nc::Reader(c / "dem.nc").att_text("release"));
   fs::remove_all(d);
 }
+
+// A sweep over [dem] keys runs the SH once: every later run takes the first run's sh.nc (the
+// same file, hard-linked), also when the two run at once (the second waits for the first's SH),
+// and says so in run_times.toml. A sweep over a key the SH reads (the dam) runs each SH.
+TEST(PairedCli, ASweepOverDemKeysRunsTheShOnce) {
+  const fs::path d = fresh_dir("sweep_sh");
+  write(d / "k.toml", "[sweep]\n[sweep.parameters]\n\"dem.normal_stiffness\" = [1200.0, 2400.0, 3600.0]\n");
+  Result r = run("sweep " + (d / "k.toml").string() + " --jobs 2 -q --out " + (d / "k").string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const fs::path first = d / "k" / "01_dem.normal_stiffness=1200.0";
+  for (const char* other : {"02_dem.normal_stiffness=2400.0", "03_dem.normal_stiffness=3600.0"}) {
+    const fs::path o = d / "k" / other;
+    EXPECT_TRUE(fs::equivalent(first / "sh.nc", o / "sh.nc")) << other;
+    const std::string times = cf::test::read_text(o / "run_times.toml");
+    EXPECT_NE(times.find("taken_from = \"../01_dem.normal_stiffness=1200.0\""), std::string::npos) << times;
+    EXPECT_TRUE(fs::exists(o / "compare.nc")) << other;
+  }
+  EXPECT_EQ(cf::test::read_text(first / "run_times.toml").find("taken_from"), std::string::npos);
+  write(d / "dam.toml", "[sweep]\n[sweep.parameters]\n\"dam.height\" = [0.04, 0.08]\n");
+  r = run("sweep " + (d / "dam.toml").string() + " --jobs 2 -q --out " + (d / "dam").string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::equivalent(d / "dam" / "01_dam.height=0.04" / "sh.nc", d / "dam" / "02_dam.height=0.08" / "sh.nc"));
+  // paired --sh-from: a directory of another SH case is not taken; a missing one is bad input.
+  r = run("paired --out " + (d / "own").string() + " --sh-from " + (d / "dam" / "01_dam.height=0.04").string() + tiny +
+          " --set dam.height=0.06 -v");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("sh: taking"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::equivalent(d / "own" / "sh.nc", d / "dam" / "01_dam.height=0.04" / "sh.nc"));
+  r = run("paired --out " + (d / "none").string() + " --sh-from " + (d / "absent").string() + tiny);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--sh-from"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "none" / "dem.nc"));
+  fs::remove_all(d);
+}

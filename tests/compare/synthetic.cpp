@@ -68,12 +68,14 @@ LabParticles to_lab(const Chute& chute, const compare::Particles& p) {
 CoarseFields coarse_grain(const Grid& g, const Chute& chute, const compare::Particles& p, const compare::Settings& s,
                           double density, double nu_b) {
   CoarseFields r;
+  compare::Particles q = p;
+  compare::sort_by_cell(g, q);  // the order compare/run.cpp sums in: the same fields to the bit
   compare::Weights w;
-  compare::kernel_weights(g, {s.kernel, s.width}, p, w);
-  compare::column_sums(g, p, w, r.cs);
+  compare::kernel_weights(g, {s.kernel, s.width}, q, w);
+  compare::column_sums(g, q, w, r.cs);
   r.ls.resize(g.ns() * g.ny(), static_cast<std::size_t>(s.layers));
   compare::layer_thickness(r.cs, s.column_extent, r.ls);
-  compare::layer_sums(g, p, w, r.ls);
+  compare::layer_sums(g, q, w, r.ls);
   compare::dem_fields(g, chute, r.cs, r.ls, density, nu_b, s, r.f);
   return r;
 }

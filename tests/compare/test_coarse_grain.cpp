@@ -2,6 +2,7 @@
 // acceptance items 1-5; docs/physics.md §4).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -136,6 +137,52 @@ TEST(CoarseGrain, HydrostaticColumnHasPressureRatioOneAndMuEffTanZeta) {
     EXPECT_NEAR(r.f.temperature[c], 0.0, 1e-12);  // at rest
   });
   EXPECT_GT(cells, 10);
+}
+
+// sort_by_cell only reorders: the same particles (each once), in cell order (s-cell slowest,
+// then y-cell, those off the grid last), and the column sums of the sorted set equal those of the
+// unsorted one to round-off (a sum of the same terms in another order: 1e-12 relative).
+TEST(CoarseGrain, SortingByCellKeepsTheParticlesAndTheSums) {
+  const Grid g = make_grid(0.2, 0.1, 40, 20);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> us(-0.01, 0.21), uy(-0.06, 0.06), un(0.0, 0.01), uv(-1.0, 1.0);
+  Particles p;
+  p.resize(500);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.s[i] = us(rng), p.y[i] = uy(rng), p.n[i] = un(rng);
+    p.u[i] = uv(rng), p.v[i] = uv(rng), p.w[i] = uv(rng);
+    p.mass[i] = 1e-4 * (1.0 + static_cast<double>(i)), p.radius[i] = 0.002;  // mass: the particle's label
+  }
+  Particles q = p;
+  sort_by_cell(g, q);
+  std::vector<double> before(p.mass), after(q.mass);
+  std::sort(before.begin(), before.end());
+  std::sort(after.begin(), after.end());
+  EXPECT_EQ(before, after);
+  auto key = [&](std::size_t i) {
+    const double fs = std::floor(q.s[i] / g.ds), fy = std::floor((q.y[i] + 0.05) / g.dy);
+    const bool on = fs >= 0 && fs < 40 && fy >= 0 && fy < 20;
+    return on ? fs * 20 + fy : 1e9;
+  };
+  for (std::size_t i = 1; i < q.size(); ++i) EXPECT_LE(key(i - 1), key(i)) << i;
+  for (std::size_t i = 0; i < q.size(); ++i) {  // each particle's fields moved together
+    const auto k = static_cast<std::size_t>(std::lround(q.mass[i] / 1e-4 - 1.0));
+    EXPECT_EQ(q.s[i], p.s[k]);
+    EXPECT_EQ(q.w[i], p.w[k]);
+  }
+  Weights wp, wq;
+  ColumnSums cp, cq;
+  kernel_weights(g, {Kernel::gaussian, 0.005}, p, wp);
+  column_sums(g, p, wp, cp);
+  kernel_weights(g, {Kernel::gaussian, 0.005}, q, wq);
+  column_sums(g, q, wq, cq);
+  double scale = 0;
+  for (double m : cp.mass) scale = std::max(scale, m);
+  ASSERT_GT(scale, 0.0);
+  for (std::size_t c = 0; c < cp.mass.size(); ++c) {
+    EXPECT_NEAR(cq.mass[c], cp.mass[c], 1e-12 * scale) << c;
+    EXPECT_NEAR(cq.mom_s[c], cp.mom_s[c], 1e-12 * scale) << c;
+  }
 }
 
 }  // namespace

@@ -263,9 +263,18 @@ def attr(r, name, f="compare"):
 
 def wall_seconds(d):
     """Wall time of each part (run_times.toml); a part reused from a seeded directory
-    (seeded_from.txt, written by scripts/validate-paper) takes that directory's time."""
+    (seeded_from.txt, written by scripts/validate-paper) or taken from a sibling run (its
+    `taken_from`, chuteflow paired --sh-from) takes that directory's time."""
     r = run(d)
-    out = {k: float(v.get("wall_seconds", NAN)) for k, v in r.times_file.items() if isinstance(v, dict)}
+    out = {}
+    for k, v in r.times_file.items():
+        if not isinstance(v, dict):
+            continue
+        src = os.path.join(d, v["taken_from"]) if v.get("taken_from") else None
+        if src and os.path.isdir(src) and os.path.abspath(src) != os.path.abspath(d):
+            out[k] = wall_seconds(src).get(k, NAN)
+        else:
+            out[k] = float(v.get("wall_seconds", NAN))
     seed = os.path.join(d, "seeded_from.txt")
     if os.path.exists(seed):
         with open(seed) as f:
