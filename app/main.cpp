@@ -160,6 +160,9 @@ int main(int argc, char** argv) {
       ->add_option("--jobs", args.jobs,
                    "paired runs at once (default: the cores this process may use, divided by dem.threads)")
       ->check(CLI::Range(1, 4096));
+  sweep->add_option("--sh-from", args.sh_from,
+                    "a run directory whose finished SH the runs of its SH case take (paired --sh-from); the runs "
+                    "of one SH case run it once in any case");
 
   try {
     app.parse(argc, argv);

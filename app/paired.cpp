@@ -249,11 +249,9 @@ enum class ShFrom { taken, wait, absent };
 // redo); `wait` while a run holds that directory.
 ShFrom take_sh_from(const PairedRequest& req, const Case& c, const RunOptions& o, fs::file_time_type since) {
   const fs::path src = req.sh_from / "sh.nc", dest = req.dir / "sh.nc";
-  OutputState s = inspect_output(src, Output::sh, parse_stamp(c.resolved_text()), c.raw, c.output.end_time);
-  require_complete_status(s, src);
   std::error_code ec;
   const bool fresh = !o.force || fs::last_write_time(src, ec) >= since;
-  if (s.reusable() && fresh && !ec) {
+  if (sh_finished_in(req.sh_from, c) && fresh && !ec) {
     const fs::path temp = nc::temporary_name(dest);
     fs::create_hard_link(src, temp, ec);
     if (ec) fs::copy_file(src, temp, fs::copy_options::overwrite_existing, ec);
@@ -296,6 +294,12 @@ bool paired_complete(const fs::path& dir, const Case& c, bool with_report) {
   const PairedState s = inspect(dir, c);
   return s.dem.reusable() && s.sh.reusable() && s.compare.reusable() && s.compare_newer &&
          (!with_report || s.report_newer);
+}
+
+bool sh_finished_in(const fs::path& dir, const Case& c) {
+  OutputState s = inspect_output(dir / "sh.nc", Output::sh, parse_stamp(c.resolved_text()), c.raw, c.output.end_time);
+  require_complete_status(s, dir / "sh.nc");
+  return s.reusable();
 }
 
 int paired_run(const PairedRequest& req, const RunOptions& o) {

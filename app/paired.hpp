@@ -59,4 +59,7 @@ namespace cf::app {
 // `with_report`, report.html newer than compare.nc.
 bool paired_complete(const std::filesystem::path& dir, const Case& c, bool with_report);
 
+// DIR/sh.nc is a finished SH run of case c (its status complete, its stamp c's SH case).
+bool sh_finished_in(const std::filesystem::path& dir, const Case& c);
+
 }  // namespace cf::app

@@ -70,8 +70,10 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
 std::vector<long> shared_sh_runs(const std::vector<TomlValue>& resolved, const std::vector<TomlValue>& raw);
 
 // jobs: paired runs at once (0: usable_cores() / dem.threads, one DEM thread each by default).
+// sh_from: a run directory (of another sweep or run) whose SH the first run of each SH case may
+// take (paired --sh-from); the later runs of that case take the first's.
 int sweep_run(const Sweep& s, const std::filesystem::path& dir, const std::vector<std::string>& cli_overrides,
-              const RunOptions& o, int jobs = 0);
+              const RunOptions& o, int jobs = 0, const std::filesystem::path& sh_from = {});
 
 // `--emit slurm`: DIR/sweep.slurm, a Slurm job array of one `chuteflow paired` run per task into
 // the same DIR/<run> directories (app/sweep_slurm.cpp); `chuteflow sweep` afterwards skips the

@@ -115,7 +115,9 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
   std::vector<std::string> a = {self_exe().string(), "paired"};
   if (!s.base.empty()) a.push_back(s.base.string());
   a.insert(a.end(), {"--out", dir.string(), "-q"});
-  a.insert(a.end(), {"--set", fmt::format("dem.threads={}", dem_threads), "--set", "sh.threads=1"});
+  // The run's share of the cores: the DEM's threads, and as many for the comparison after it.
+  a.insert(a.end(), {"--set", fmt::format("dem.threads={}", dem_threads), "--set", "sh.threads=1", "--set",
+                     fmt::format("compare.threads={}", dem_threads)});
   for (const auto& o : run.overrides) a.insert(a.end(), {"--set", o});
   for (const auto& o : cli) a.insert(a.end(), {"--set", o});
   if (force) a.push_back("--force");
@@ -123,13 +125,18 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
   return a;
 }
 
-int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o, int jobs) {
+int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o, int jobs,
+              const fs::path& sh_source) {
   validate_sweep(s, cli);
+  std::error_code ec;
+  if (!sh_source.empty() && !fs::is_directory(sh_source, ec))
+    throw InputError(fmt::format("--sh-from {}: no such run directory", sh_source.string()));
   ensure_run_dir(dir);
   const Log& log = o.log;
   std::vector<RunRecord> rec;
   std::vector<std::size_t> todo;
   std::vector<TomlValue> resolved, raw;  // per run, for shared_sh_runs
+  std::vector<Case> cases;
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const auto& run = s.runs[i];
     std::vector<std::string> ov = run.overrides;
@@ -137,6 +144,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
     const FullCase fc = load_case(s.base.string(), ov);
     resolved.push_back(parse_stamp(fc.base.resolved_text()));
     raw.push_back(fc.base.raw);
+    cases.push_back(fc.base);
     const bool finished = !o.force && paired_complete(dir / run.name, fc.base, true);
     rec.push_back({run.name, run.values, finished ? "done" : "not run", "", {}});
     if (!finished) todo.push_back(i);
@@ -157,10 +165,15 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
     while (!stopped && next < todo.size() && static_cast<int>(running.size()) < sl.jobs) {
       const std::size_t i = todo[next];
       const SweepRun& run = s.runs[i];
-      const fs::path shared = sh_from[i] < 0 ? fs::path{} : dir / s.runs[static_cast<std::size_t>(sh_from[i])].name;
+      // Its SH: the first run of its SH case's, or a finished one of that case in --sh-from.
+      fs::path shared;
+      if (sh_from[i] >= 0)
+        shared = dir / s.runs[static_cast<std::size_t>(sh_from[i])].name;
+      else if (!sh_source.empty() && sh_finished_in(sh_source, cases[i]))
+        shared = sh_source;
       // A run that takes its SH from one just started waits until that one holds its directory's
       // lock, so that it waits for that SH instead of running its own (paired --sh-from).
-      const bool source_starting = !shared.empty() && !fs::exists(shared / lock_name) &&
+      const bool source_starting = sh_from[i] >= 0 && !fs::exists(shared / lock_name) &&
                                    std::any_of(running.begin(), running.end(), [&](const Child& c) {
                                      return c.label == s.runs[static_cast<std::size_t>(sh_from[i])].name;
                                    });

@@ -167,6 +167,16 @@ TEST(PairedCli, ASweepOverDemKeysRunsTheShOnce) {
     EXPECT_TRUE(fs::exists(o / "compare.nc")) << other;
   }
   EXPECT_EQ(cf::test::read_text(first / "run_times.toml").find("taken_from"), std::string::npos);
+  // Another sweep over [dem] keys with --sh-from that run: every run takes its SH.
+  write(d / "mu.toml", "[sweep]\n[sweep.parameters]\n\"dem.rolling_friction\" = [0.1, 0.3]\n");
+  r = run("sweep " + (d / "mu.toml").string() + " --jobs 2 -q --out " + (d / "mu").string() + " --sh-from " +
+          first.string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* other : {"01_dem.rolling_friction=0.1", "02_dem.rolling_friction=0.3"})
+    EXPECT_TRUE(fs::equivalent(first / "sh.nc", d / "mu" / other / "sh.nc")) << other;
+  r = run("sweep " + (d / "mu.toml").string() + " -q --out " + (d / "mu2").string() + " --sh-from " +
+          (d / "absent").string() + tiny);
+  EXPECT_EQ(r.code, 2) << r.out;
   write(d / "dam.toml", "[sweep]\n[sweep.parameters]\n\"dam.height\" = [0.04, 0.08]\n");
   r = run("sweep " + (d / "dam.toml").string() + " --jobs 2 -q --out " + (d / "dam").string() + tiny);
   ASSERT_EQ(r.code, 0) << r.out;

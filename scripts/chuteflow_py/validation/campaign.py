@@ -47,8 +47,8 @@ P1, P2 = 0.65, 0.81
 
 def plan(out, smoke):
     """The steps in the order of the document. Each: name, kind (sweep/paired), source file, dir,
-    overrides, `seed` (where finished DEM outputs may be taken from), `closure` (paired
-    --closure) and `alone` (runs with every slot; scripts/validate-paper starts the others as
+    overrides, `seed` (where finished DEM outputs may be taken from), `sh_from` (a sweep whose
+    finished SH its runs may take), `closure` (paired --closure) and `alone` (runs with every slot; scripts/validate-paper starts the others as
     their needs finish, two at once on two cores: campaign.startable)."""
     mode = SMOKE if smoke else FULL
     c = mode["common"]
@@ -72,10 +72,12 @@ def plan(out, smoke):
                 set=dams + [stations(P2)], closure=True, seed="dams_45P2", seed_values={"dam.height": 0.08})]
           if not smoke else []),
         dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
+        # The n and lambda sweeps change [dem] keys only: their SH is the stiffness sweep's, taken
+        # from there when it has finished (chuteflow sweep --sh-from; `sh_from`).
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
-             set=sens + [stations(P1)]),
+             set=sens + [stations(P1)], sh_from="stiffness"),
         dict(name="retarding_time", kind="sweep", src=sw("retarding_time.toml"), frozen=True,
-             set=sens + [stations(P1)]),
+             set=sens + [stations(P1)], sh_from="stiffness"),
     ]
 
 
@@ -217,6 +219,16 @@ def link_outputs(src_dir, dest_dir, names=("settled.nc", "dem.nc")):
                 os.link(s, d)
             except OSError:
                 shutil.copy2(s, d)
+
+
+def sh_source(out, step):
+    """A run directory of the sweep `step` names in `sh_from` that holds an sh.nc, or None;
+    chuteflow sweep --sh-from takes it only for runs of its SH case, finished."""
+    d = os.path.join(out, step.get("sh_from") or "")
+    if not step.get("sh_from") or not os.path.isdir(d):
+        return None
+    runs = sorted(e for e in os.listdir(d) if os.path.isfile(os.path.join(d, e, "sh.nc")))
+    return os.path.join(d, runs[0]) if runs else None
 
 
 def needs(step):
