@@ -212,7 +212,8 @@ def cost_rows(c):
         shared = bool(r.times_file.get("sh", {}).get("taken_from"))  # sh.nc of a sibling run (paired --sh-from)
         rows.append((os.path.relpath(root, c.out), n, N(vm.safe(vm.end_time, r)),
                      N(wd, 4) + (" (reused)" if reused else ""), N(n * steps / wd),
-                     "shared" if shared else N(ws.get("sh", math.nan), 3), N(ws.get("compare", math.nan), 3), N(ws.get("report", math.nan), 3),
+                     "shared" if shared else N(ws.get("sh", math.nan), 3), N(ws.get("compare", math.nan), 3),
+                     N(ws.get("report", math.nan), 3),
                      math.nan if reused else wd, n * steps, wd))
     return sorted(rows)
 
