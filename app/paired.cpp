@@ -228,10 +228,7 @@ int closure_stage(const PairedRequest& req, const RunOptions& o, const Case& c) 
   for (auto& s : fragment_overrides(toml.string())) second.overrides.push_back(std::move(s));
   const FullCase fc = load_case(req.case_path, second.overrides);
   ensure_run_dir(sub);
-  OutputState sh = inspect_output(sub / "sh.nc", Output::sh, parse_stamp(fc.base.resolved_text()), fc.base.raw,
-                                  fc.base.output.end_time);
-  require_complete_status(sh, sub / "sh.nc");
-  if (o.force || !sh.reusable() || !newer_or_same(sub / "sh.nc", toml)) {
+  if (o.force || !sh_finished_in(sub, fc.base) || !newer_or_same(sub / "sh.nc", toml)) {
     o.log.info("sh_closure: running with {}, output in {}", toml.string(), (sub / "sh.log").string());
     if (run_stage({spawn("sh_closure", solver_argv("sh", second, o), sub / "sh.log")}, req.dir, o) == exit_interrupted)
       return exit_interrupted;
@@ -251,20 +248,13 @@ ShFrom take_sh_from(const PairedRequest& req, const Case& c, const RunOptions& o
   const fs::path src = req.sh_from / "sh.nc", dest = req.dir / "sh.nc";
   std::error_code ec;
   const bool fresh = !o.force || fs::last_write_time(src, ec) >= since;
-  if (sh_finished_in(req.sh_from, c) && fresh && !ec) {
-    const fs::path temp = nc::temporary_name(dest);
-    fs::create_hard_link(src, temp, ec);
-    if (ec) fs::copy_file(src, temp, fs::copy_options::overwrite_existing, ec);
-    if (!ec) fs::rename(temp, dest, ec);
-    if (!ec) {
-      o.log.info("sh: taking {} (the same SH case)", src.string());
-      Child taken;
-      taken.label = "sh";
-      taken.exit_code = 0;
-      record_times(req.dir, {taken}, req.sh_from);
-      return ShFrom::taken;
-    }
-    fs::remove(temp, ec);
+  if (sh_finished_in(req.sh_from, c) && fresh && !ec && link_or_copy(src, dest)) {
+    o.log.info("sh: taking {} (the same SH case)", src.string());
+    Child taken;
+    taken.label = "sh";
+    taken.exit_code = 0;
+    record_times(req.dir, {taken}, req.sh_from);
+    return ShFrom::taken;
   }
   return run_in_progress(req.sh_from) ? ShFrom::wait : ShFrom::absent;
 }
@@ -294,6 +284,21 @@ bool paired_complete(const fs::path& dir, const Case& c, bool with_report) {
   const PairedState s = inspect(dir, c);
   return s.dem.reusable() && s.sh.reusable() && s.compare.reusable() && s.compare_newer &&
          (!with_report || s.report_newer);
+}
+
+bool link_or_copy(const fs::path& from, const fs::path& to) {
+  const fs::path temp = nc::temporary_name(to);
+  std::error_code ec;
+  fs::create_hard_link(from, temp, ec);
+  if (ec) {
+    ec.clear();
+    fs::copy_file(from, temp, fs::copy_options::overwrite_existing, ec);
+  }
+  if (!ec) fs::rename(temp, to, ec);
+  if (!ec) return true;
+  std::error_code rm;
+  fs::remove(temp, rm);
+  return false;
 }
 
 bool sh_finished_in(const fs::path& dir, const Case& c) {

@@ -18,8 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/case.hpp"
 #include "core/run_options.hpp"
-#include "core/toml_value.hpp"
 
 namespace cf::app {
 
@@ -67,7 +67,7 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
 
 // Per run, the first earlier run with the same SH case (every section but [dem] and [compare],
 // app/stamp.hpp), or -1: a sweep over [dem] keys runs the SH once and the other runs take it.
-std::vector<long> shared_sh_runs(const std::vector<TomlValue>& resolved, const std::vector<TomlValue>& raw);
+std::vector<long> shared_sh_runs(const std::vector<Case>& cases);
 
 // jobs: paired runs at once (0: usable_cores() / dem.threads, one DEM thread each by default).
 // sh_from: a run directory (of another sweep or run) whose SH the first run of each SH case may

@@ -46,10 +46,7 @@ void share_settled_cap(const Sweep& s, const fs::path& dir, const fs::path& run_
   for (const auto& other : s.runs) {
     const fs::path cap = dir / other.name / "settled.nc";
     if (dir / other.name == run_dir || !fs::is_regular_file(cap)) continue;
-    std::error_code ec;
-    fs::create_hard_link(cap, run_dir / "settled.nc", ec);
-    if (ec) fs::copy_file(cap, run_dir / "settled.nc", ec);
-    if (!ec) return;
+    if (link_or_copy(cap, run_dir / "settled.nc")) return;
   }
 }
 
@@ -100,12 +97,14 @@ void write_summary(const Sweep& s, const fs::path& dir, std::vector<RunRecord>& 
 
 }  // namespace
 
-std::vector<long> shared_sh_runs(const std::vector<TomlValue>& resolved, const std::vector<TomlValue>& raw) {
+std::vector<long> shared_sh_runs(const std::vector<Case>& cases) {
   const StampRule rule = stamp_rule(Output::sh);
-  std::vector<long> from(resolved.size(), -1);
-  for (std::size_t i = 0; i < resolved.size(); ++i)
+  std::vector<TomlValue> stamps;
+  for (const Case& c : cases) stamps.push_back(parse_stamp(c.resolved_text()));
+  std::vector<long> from(cases.size(), -1);
+  for (std::size_t i = 0; i < cases.size(); ++i)
     for (std::size_t j = 0; j < i && from[i] < 0; ++j)
-      if (from[j] < 0 && stamp_matches(resolved[j], resolved[i], raw[i], rule)) from[i] = static_cast<long>(j);
+      if (from[j] < 0 && stamp_matches(stamps[j], stamps[i], cases[i].raw, rule)) from[i] = static_cast<long>(j);
   return from;
 }
 
@@ -135,21 +134,18 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
   const Log& log = o.log;
   std::vector<RunRecord> rec;
   std::vector<std::size_t> todo;
-  std::vector<TomlValue> resolved, raw;  // per run, for shared_sh_runs
-  std::vector<Case> cases;
+  std::vector<Case> cases;  // per run
   for (std::size_t i = 0; i < s.runs.size(); ++i) {
     const auto& run = s.runs[i];
     std::vector<std::string> ov = run.overrides;
     ov.insert(ov.end(), cli.begin(), cli.end());
     const FullCase fc = load_case(s.base.string(), ov);
-    resolved.push_back(parse_stamp(fc.base.resolved_text()));
-    raw.push_back(fc.base.raw);
     cases.push_back(fc.base);
     const bool finished = !o.force && paired_complete(dir / run.name, fc.base, true);
     rec.push_back({run.name, run.values, finished ? "done" : "not run", "", {}});
     if (!finished) todo.push_back(i);
   }
-  const std::vector<long> sh_from = shared_sh_runs(resolved, raw);
+  const std::vector<long> sh_from = shared_sh_runs(cases);
   const SweepSlots sl = sweep_slots(usable_cores(), todo.size(), requested_dem_threads(s, cli), jobs);
   log.info("sweep: {} runs ({} to do), {} at once with {} DEM thread{} each; output in {}", s.runs.size(), todo.size(),
            sl.jobs, sl.dem_threads, sl.dem_threads == 1 ? "" : "s", dir.string());
