@@ -13,6 +13,7 @@ int run_paired(const CommonArgs& a) {
   req.dir = a.out_dir;
   req.closure = a.closure;
   req.sh_from = a.sh_from;
+  req.dem_from = a.dem_from;
   return paired_run(req, a.run_options());
 }
 

@@ -16,7 +16,7 @@ int run_sweep(const CommonArgs& a) {
     fmt::print("{}\n", script.string());
     return exit_ok;
   }
-  return sweep_run(s, a.out_dir, a.overrides, a.run_options(), a.jobs, a.sh_from);
+  return sweep_run(s, a.out_dir, a.overrides, a.run_options(), a.jobs, a.sh_from, a.dem_from);
 }
 
 }  // namespace cf::app

@@ -21,7 +21,8 @@ struct CommonArgs {
   int jobs = 0;                        // sweep: paired runs at once (0: the usable cores / dem.threads)
   std::vector<std::string> fragments;  // --with: case fragments merged before --set (fragment_overrides)
   bool closure = false;                // paired: a second SH run with the fitted closure
-  std::string sh_from;  // paired, sweep: take a finished sh.nc of the same SH case from this run directory
+  std::string sh_from;   // paired, sweep: take a finished sh.nc of the same SH case from this run directory
+  std::string dem_from;  // paired, sweep: take a finished dem.nc of the same DEM case (or its first records)
   RunOptions run_options() const;
 };
 

@@ -140,6 +140,10 @@ int main(int argc, char** argv) {
                      "take sh.nc from this run directory (hard-linked) when it holds a finished SH run of the same "
                      "SH case, waiting for a run in progress there; else run the SH here (chuteflow sweep uses it "
                      "for runs that differ only in [dem] keys)");
+  paired->add_option("--dem-from", args.dem_from,
+                     "take dem.nc from this run directory when it holds a finished DEM run of the same DEM case to "
+                     "an end time at least this run's (hard-linked, or its first records copied: the same "
+                     "trajectory); else run the DEM here");
 
   std::string closure_dir;
   auto* closure = app.add_subcommand(
@@ -163,6 +167,9 @@ int main(int argc, char** argv) {
   sweep->add_option("--sh-from", args.sh_from,
                     "a run directory whose finished SH the runs of its SH case take (paired --sh-from); the runs "
                     "of one SH case run it once in any case");
+  sweep->add_option("--dem-from", args.dem_from,
+                    "a run directory whose finished DEM the runs of its DEM case take, to their end time "
+                    "(paired --dem-from)");
 
   try {
     app.parse(argc, argv);

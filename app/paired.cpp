@@ -14,6 +14,8 @@
 #include "chuteflow_version.hpp"
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
+#include "core/netcdf_dem.hpp"
+#include "dem/run.hpp"
 
 namespace cf::app {
 
@@ -270,6 +272,80 @@ bool wait_for_sh_from(const PairedRequest& req, const Case& c, const RunOptions&
   }
 }
 
+// --dem-from: why DIR/dem.nc does not hold this run's DEM, "" when it does, and how many of its
+// records are this run's. It does when it is a finished run of the same DEM case but for
+// output.end_time (app/stamp.hpp) whose records begin with this run's, step for step
+// (dem::record_steps): to this run's end time, or all of them when it stopped at rest before.
+// The DEM reads its end time only to stop, so those records are the ones this run would write
+// (docs/dem.md, "Taking another run's DEM").
+std::string dem_prefix(const fs::path& src, const Case& c, std::size_t& records) {
+  std::error_code ec;
+  if (!fs::is_regular_file(src, ec)) return "no dem.nc there";
+  try {
+    nc::Reader r(src);
+    if (r.status() != nc::status_complete) return fmt::format("its status is \"{}\"", r.status());
+    StampRule rule = stamp_rule(Output::dem);
+    rule.ignored_keys.push_back("output.end_time");
+    const std::string d =
+        stamp_difference(parse_stamp(r.att_text(nc::att_case)), parse_stamp(c.resolved_text()), c.raw, rule);
+    if (!d.empty()) return "made from another DEM case: " + d;
+    const double dt = r.att_double(dem_nc::att_time_step);
+    const std::vector<double> times = r.get_double(std::string(dem_nc::time.name));
+    const std::vector<long> steps = dem::record_steps(c, dt);
+    records = std::min(times.size(), steps.size());
+    for (std::size_t k = 0; k < records; ++k)
+      if (std::lround(times[k] / dt) != steps[k])
+        return fmt::format("its record {} (t = {} s) is not one of this run's", k, times[k]);
+    if (records < steps.size() && r.att_text(nc::att_stop_reason) != nc::stop_at_rest)
+      return fmt::format("it ends at t = {} s, before this run's end", times.empty() ? 0.0 : times.back());
+    return records > 0 ? "" : "it has no records";
+  } catch (const std::exception& e) {
+    return std::string("unreadable: ") + e.what();
+  }
+}
+
+// Take DIR/dem.nc as this run's DEM when dem_prefix says it holds it: hard-linked when it is
+// of this very case, else its first records written here with this case as their stamp. The
+// time it took goes to run_times.toml with `taken_from`. True when taken.
+bool take_dem_from(const PairedRequest& req, const Case& c, const RunOptions& o) {
+  const fs::path src = req.dem_from / "dem.nc", dest = req.dir / "dem.nc";
+  std::size_t records = 0;
+  const std::string why = dem_prefix(src, c, records);
+  if (!why.empty()) {
+    o.log.info("dem: not taking {}: {}", src.string(), why);
+    return false;
+  }
+  const double t0 = steady_seconds();
+  nc::Reader r(src);
+  const std::vector<double> times = r.get_double(std::string(dem_nc::time.name));
+  const bool whole = records == times.size();
+  const TomlValue cur = parse_stamp(c.resolved_text());
+  if (whole && stamp_matches(parse_stamp(r.att_text(nc::att_case)), cur, c.raw, stamp_rule(Output::dem))) {
+    if (!link_or_copy(src, dest)) return false;
+    o.log.info("dem: taking {} (the same DEM case)", src.string());
+  } else {
+    const double stop = times[records - 1];
+    const std::string reason = whole ? r.att_text(nc::att_stop_reason) : std::string(nc::stop_end_time);
+    nc::copy_first_records(
+        src, dest, records,
+        {{std::string(nc::att_case), c.resolved_text()},
+         {std::string(nc::att_stop_reason), reason},
+         {std::string(nc::att_status), std::string(nc::status_complete)},
+         {"history",
+          fmt::format("{} the first {} records of {} (the same DEM case, to t = {} s) taken by chuteflow {}", utc_now(),
+                      records, fs::absolute(src).lexically_normal().string(), times.back(), CHUTEFLOW_VERSION)}},
+        {{std::string(nc::att_stop_time), stop}});
+    o.log.info("dem: taking the first {} records of {} (the same DEM case, to t = {:.4g} s)", records, src.string(),
+               stop);
+  }
+  Child taken;
+  taken.label = "dem";
+  taken.exit_code = 0;
+  taken.wall_seconds = steady_seconds() - t0;
+  record_times(req.dir, {taken}, req.dem_from);
+  return true;
+}
+
 }  // namespace
 
 void ensure_run_dir(const fs::path& dir) {
@@ -312,6 +388,8 @@ int paired_run(const PairedRequest& req, const RunOptions& o) {
   std::error_code ec;
   if (!req.sh_from.empty() && !fs::is_directory(req.sh_from, ec))
     throw InputError(fmt::format("--sh-from {}: no such run directory", req.sh_from.string()));
+  if (!req.dem_from.empty() && !fs::is_directory(req.dem_from, ec))
+    throw InputError(fmt::format("--dem-from {}: no such run directory", req.dem_from.string()));
   ensure_run_dir(req.dir);
   const Case& c = fc.base;
   const RunLock lock(req.dir, "paired", c.name, c.resolved_text());  // one writer: exit 2 if taken
@@ -327,9 +405,13 @@ int paired_run(const PairedRequest& req, const RunOptions& o) {
     plan.run_sh = f == ShFrom::absent;
     wait_sh = f == ShFrom::wait;
   }
-  if (!plan.run_dem)
+  // --dem-from: take the other directory's DEM (or its first records), else run it here.
+  const bool reuse_dem = !plan.run_dem;
+  if (plan.run_dem && !o.force && !req.dem_from.empty() && take_dem_from(req, c, o))
+    plan.run_dem = plan.resume_dem = false;
+  if (reuse_dem)
     log.info("dem: reusing {}", (req.dir / "dem.nc").string());
-  else if (st.dem.exists)
+  else if (plan.run_dem && st.dem.exists)
     log.info("dem: {} is {}", (req.dir / "dem.nc").string(), st.dem.why);
   if (reuse_sh) log.info("sh: reusing {}", (req.dir / "sh.nc").string());
 

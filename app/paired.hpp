@@ -39,6 +39,10 @@ struct PairedRequest {
   // once it is finished there with this run's SH case (app/stamp.hpp), waited for while a run
   // holds that directory's lock; the SH runs here when it is neither.
   std::filesystem::path sh_from;
+  // Another run directory whose dem.nc this run takes instead of running the DEM when it is a
+  // finished run of the same DEM case to an end time at least this run's: hard-linked, or its
+  // first records copied (paired.cpp, dem_prefix). The DEM runs here when it is not.
+  std::filesystem::path dem_from;
 };
 
 // Make DIR (and parents); InputError naming DIR if it exists and is not a directory.

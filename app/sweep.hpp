@@ -59,11 +59,13 @@ int usable_cores();
 // The file name a value takes in a run directory name ([A-Za-z0-9.+-], others '_').
 std::string name_part(std::string_view text);
 
-// The `chuteflow paired` command line of one run in `dir` (this executable first); `sh_from`, if
-// not empty, the run directory whose SH it takes (paired --sh-from).
+// The `chuteflow paired` command line of one run in `dir` (this executable first); `sh_from` and
+// `dem_from`, if not empty, the run directories whose SH and DEM it takes (paired --sh-from,
+// --dem-from).
 std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const std::filesystem::path& dir,
                                      const std::vector<std::string>& cli, int dem_threads, bool force,
-                                     const std::filesystem::path& sh_from = {});
+                                     const std::filesystem::path& sh_from = {},
+                                     const std::filesystem::path& dem_from = {});
 
 // Per run, the first earlier run with the same SH case (every section but [dem] and [compare],
 // app/stamp.hpp), or -1: a sweep over [dem] keys runs the SH once and the other runs take it.
@@ -71,9 +73,11 @@ std::vector<long> shared_sh_runs(const std::vector<Case>& cases);
 
 // jobs: paired runs at once (0: usable_cores() / dem.threads, one DEM thread each by default).
 // sh_from: a run directory (of another sweep or run) whose SH the first run of each SH case may
-// take (paired --sh-from); the later runs of that case take the first's.
+// take (paired --sh-from); the later runs of that case take the first's. dem_from: a run
+// directory whose finished DEM each run takes if it is of that run's DEM case (paired --dem-from).
 int sweep_run(const Sweep& s, const std::filesystem::path& dir, const std::vector<std::string>& cli_overrides,
-              const RunOptions& o, int jobs = 0, const std::filesystem::path& sh_from = {});
+              const RunOptions& o, int jobs = 0, const std::filesystem::path& sh_from = {},
+              const std::filesystem::path& dem_from = {});
 
 // `--emit slurm`: DIR/sweep.slurm, a Slurm job array of one `chuteflow paired` run per task into
 // the same DIR/<run> directories (app/sweep_slurm.cpp); `chuteflow sweep` afterwards skips the

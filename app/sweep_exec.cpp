@@ -110,7 +110,7 @@ std::vector<long> shared_sh_runs(const std::vector<Case>& cases) {
 
 std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const fs::path& dir,
                                      const std::vector<std::string>& cli, int dem_threads, bool force,
-                                     const fs::path& sh_from) {
+                                     const fs::path& sh_from, const fs::path& dem_from) {
   std::vector<std::string> a = {self_exe().string(), "paired"};
   if (!s.base.empty()) a.push_back(s.base.string());
   a.insert(a.end(), {"--out", dir.string(), "-q"});
@@ -121,15 +121,18 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
   for (const auto& o : cli) a.insert(a.end(), {"--set", o});
   if (force) a.push_back("--force");
   if (!sh_from.empty()) a.insert(a.end(), {"--sh-from", sh_from.string()});
+  if (!dem_from.empty()) a.insert(a.end(), {"--dem-from", dem_from.string()});
   return a;
 }
 
 int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o, int jobs,
-              const fs::path& sh_source) {
+              const fs::path& sh_source, const fs::path& dem_source) {
   validate_sweep(s, cli);
   std::error_code ec;
   if (!sh_source.empty() && !fs::is_directory(sh_source, ec))
     throw InputError(fmt::format("--sh-from {}: no such run directory", sh_source.string()));
+  if (!dem_source.empty() && !fs::is_directory(dem_source, ec))
+    throw InputError(fmt::format("--dem-from {}: no such run directory", dem_source.string()));
   ensure_run_dir(dir);
   const Log& log = o.log;
   std::vector<RunRecord> rec;
@@ -178,8 +181,8 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
       const fs::path rd = dir / run.name;
       fs::create_directories(rd);
       share_settled_cap(s, dir, rd);
-      running.push_back(
-          spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force, shared), rd / "paired.log"));
+      running.push_back(spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force, shared, dem_source),
+                              rd / "paired.log"));
     }
     poll_children(running);
     for (auto it = running.begin(); it != running.end();) {

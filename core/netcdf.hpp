@@ -225,6 +225,13 @@ std::filesystem::path temporary_name(const std::filesystem::path& path);
 // (exit_now) after flushing its messages.
 bool close_failed();
 void note_close_failed();  // a writer's close failed
+// A copy of the netCDF-4 file `from` as `to` (written under a temporary name, then renamed)
+// with only the first `records` records of its unlimited dimension: the same dimensions,
+// variables, storage (chunks, deflate, quantization) and attributes, the given global
+// attributes set over the copied ones. RunError naming both files on failure.
+void copy_first_records(const std::filesystem::path& from, const std::filesystem::path& to, std::size_t records,
+                        const std::vector<std::pair<std::string, std::string>>& text_atts = {},
+                        const std::vector<std::pair<std::string, double>>& number_atts = {});
 // Sets the chunk cache of the files opened from then on to a few MB per variable (Writer).
 void small_chunk_cache();
 [[noreturn]] void exit_now(int code);

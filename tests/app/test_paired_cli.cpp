@@ -13,6 +13,7 @@
 #include "core/netcdf.hpp"
 #include "tests/support/cli.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/netcdf.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,6 +25,13 @@ using Result = cf::test::CliResult;
 Result run(const std::string& args) { return cf::test::run_cli(args); }
 
 void write(const fs::path& f, const std::string& text) { std::ofstream(f) << text; }
+
+// The [dem] table of DIR/run_times.toml, as text.
+std::string dem_times(const fs::path& dir) {
+  const std::string t = cf::test::read_text(dir / "run_times.toml");
+  const auto at = t.find("[dem]");
+  return at == std::string::npos ? "" : t.substr(at, t.find("\n[", at + 1) - at);
+}
 
 const std::string tiny =
     " --set output.end_time=0.02 --set release.particles=20 --set sh.cells_s=64 --set sh.cells_y=16";
@@ -191,5 +199,54 @@ TEST(PairedCli, ASweepOverDemKeysRunsTheShOnce) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--sh-from"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "none" / "dem.nc"));
+  fs::remove_all(d);
+}
+
+// paired --dem-from: a run of the same DEM case to a later end time holds this run's DEM in its
+// first records, to the bit (the DEM reads its end time only to stop); the same case to the same
+// end is hard-linked; another DEM case, or a run that ends too early, is not taken and the DEM
+// runs here. sweep --dem-from gives it to each run, which takes it only for its own DEM case.
+TEST(PairedCli, ARunTakesTheFirstRecordsOfALongerRunOfItsDemCase) {
+  const fs::path d = fresh_dir("dem_from");
+  const std::string to = " --set output.end_time=";
+  Result r = run("paired --out " + (d / "long").string() + tiny + to + "0.04 -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("paired --out " + (d / "direct").string() + tiny + " -q");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = run("paired --out " + (d / "cut").string() + tiny + " --dem-from " + (d / "long").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dem: taking the first"), std::string::npos) << r.out;
+  EXPECT_EQ(cf::test::first_difference(d / "direct" / "dem.nc", d / "cut" / "dem.nc", {"history"}), "");
+  EXPECT_LT(cf::nc::Reader(d / "cut" / "dem.nc").dim("time"), cf::nc::Reader(d / "long" / "dem.nc").dim("time"));
+  EXPECT_NE(dem_times(d / "cut").find("taken_from = \"../long\""), std::string::npos);
+  r = run("paired --out " + (d / "cut").string() + tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dem: reusing"), std::string::npos) << r.out;
+  r = run("paired --out " + (d / "same").string() + tiny + to + "0.04 -q --dem-from " + (d / "long").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::equivalent(d / "same" / "dem.nc", d / "long" / "dem.nc"));
+  for (const std::string& other : {std::string(" --set dem.normal_stiffness=2400"), to + "0.06"}) {
+    const fs::path o = d / "other";
+    fs::remove_all(o);
+    r = run("paired --out " + o.string() + tiny + other + " -v --dem-from " + (d / "long").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("dem: not taking"), std::string::npos) << other << r.out;
+    EXPECT_NE(r.out.find("dem: running"), std::string::npos) << other << r.out;
+    EXPECT_EQ(dem_times(o).find("taken_from"), std::string::npos) << other;
+  }
+  write(d / "k.toml", "[sweep]\n[sweep.parameters]\n\"dem.normal_stiffness\" = [1200.0, 2400.0]\n");
+  r = run("sweep " + (d / "k.toml").string() + " -q --out " + (d / "k").string() + tiny + " --dem-from " +
+          (d / "long").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(cf::test::first_difference(d / "direct" / "dem.nc", d / "k" / "01_dem.normal_stiffness=1200.0" / "dem.nc",
+                                       {"history", "case"}),
+            "");
+  EXPECT_EQ(dem_times(d / "k" / "02_dem.normal_stiffness=2400.0").find("taken_from"), std::string::npos);
+  r = run("paired --out " + (d / "none").string() + tiny + " --dem-from " + (d / "absent").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--dem-from"), std::string::npos) << r.out;
+  r = run("sweep " + (d / "k.toml").string() + " -q --out " + (d / "k2").string() + tiny + " --dem-from " +
+          (d / "absent").string());
+  EXPECT_EQ(r.code, 2) << r.out;
   fs::remove_all(d);
 }

@@ -1,6 +1,7 @@
 // The netCDF layer: atomic writes, CF attributes, and geometry.nc's contract names.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -300,4 +301,54 @@ TEST(NetCDF, ACheckpointDoesNotGoOnInAFileSomeoneElseReplaced) {
   EXPECT_EQ(r.dim("time"), 3u);
   EXPECT_EQ(r.get_double("time")[2], 0.2);
   EXPECT_EQ(files_in(d), std::vector<std::string>{"out.nc"});
+}
+
+// The first records of a file, copied, are the file a writer that stopped there writes: the
+// same dimensions, variables, values to the bit and attributes (those given set over the
+// copied ones), the same storage; nothing else is left in the directory. A copy of more
+// records than there are is the whole file.
+TEST(NetCDF, TheFirstRecordsCopiedAreTheFileOfAShorterWrite) {
+  const TempDir d("first_records");
+  auto write_records = [&](const fs::path& path, std::size_t n) {
+    nc::Writer w(path);
+    define(w);
+    put_ids(w, 0);
+    for (std::size_t r = 0; r < n; ++r) put_record(w, r);
+    finish(w);
+  };
+  write_records(d / "long.nc", 30);
+  write_records(d / "short.nc", 12);
+  nc::copy_first_records(d / "long.nc", d / "cut.nc", 12, {{"note", "cut"}}, {{"stop_time", 1.1}});
+  EXPECT_EQ(cf::test::first_difference(d / "short.nc", d / "cut.nc", {"note", "stop_time", "history"}, false), "");
+  const nc::Reader r(d / "cut.nc");
+  EXPECT_EQ(r.dim("time"), 12u);
+  EXPECT_EQ(r.att_text("note"), "cut");
+  EXPECT_EQ(r.att_double("stop_time"), 1.1);
+  EXPECT_EQ(r.status(), nc::status_complete);
+  {
+    int a = -1, b = -1;
+    ASSERT_EQ(nc_open((d / "long.nc").c_str(), NC_NOWRITE, &a), NC_NOERR);
+    ASSERT_EQ(nc_open((d / "cut.nc").c_str(), NC_NOWRITE, &b), NC_NOERR);
+    int va = -1, vb = -1, shuffle_a = 0, deflate_a = 0, level_a = 0, shuffle_b = 0, deflate_b = 0, level_b = 0;
+    nc_inq_varid(a, "x", &va);
+    nc_inq_varid(b, "x", &vb);
+    nc_inq_var_deflate(a, va, &shuffle_a, &deflate_a, &level_a);
+    nc_inq_var_deflate(b, vb, &shuffle_b, &deflate_b, &level_b);
+    EXPECT_EQ(std::vector<int>({shuffle_a, deflate_a, level_a}), std::vector<int>({shuffle_b, deflate_b, level_b}));
+    std::size_t ca[2] = {0, 0}, cb[2] = {0, 0};
+    int sa = 0, sb = 0;
+    nc_inq_var_chunking(a, va, &sa, ca);
+    nc_inq_var_chunking(b, vb, &sb, cb);
+    EXPECT_EQ(sa, sb);
+    EXPECT_EQ(std::vector<std::size_t>(ca, ca + 2), std::vector<std::size_t>(cb, cb + 2));
+    nc_close(a);
+    nc_close(b);
+  }
+  nc::copy_first_records(d / "long.nc", d / "all.nc", 1000);
+  EXPECT_EQ(cf::test::first_difference(d / "long.nc", d / "all.nc", {"history"}), "");
+  std::vector<std::string> files = files_in(d);
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"all.nc", "cut.nc", "long.nc", "short.nc"}));
+  EXPECT_THROW(nc::copy_first_records(d / "absent.nc", d / "x.nc", 1), RunError);
+  EXPECT_FALSE(fs::exists(d / "x.nc"));
 }

@@ -48,7 +48,8 @@ P1, P2 = 0.65, 0.81
 def plan(out, smoke):
     """The steps in the order of the document. Each: name, kind (sweep/paired), source file, dir,
     overrides, `seed` (where finished DEM outputs may be taken from), `sh_from` (a sweep whose
-    finished SH its runs may take), `closure` (paired --closure) and `alone` (runs with every
+    finished SH its runs may take), `dem_from` (the calibration, whose chosen run's DEM the runs
+    of that DEM case take to their end time), `closure` (paired --closure) and `alone` (runs with every
     slot; scripts/validate-paper starts the others as their needs finish, two at once on two
     cores: campaign.startable)."""
     mode = SMOKE if smoke else FULL
@@ -72,7 +73,10 @@ def plan(out, smoke):
         *([dict(name="closure_45P2_h80", kind="paired", src=os.path.join(CASES, "chiou45_P2_h80.toml"), frozen=True,
                 set=dams + [stations(P2)], closure=True, seed="dams_45P2", seed_values={"dam.height": 0.08})]
           if not smoke else []),
-        dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)]),
+        # Its k_n = 1200 N/m run is the main case to 3 s: it takes the first records of the
+        # calibration's chosen run (chuteflow sweep --dem-from; `dem_from`).
+        dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)],
+             dem_from="calibration"),
         # The n and lambda sweeps change [dem] keys only: their SH is the stiffness sweep's, taken
         # from there when it has finished (chuteflow sweep --sh-from; `sh_from`).
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
@@ -230,6 +234,16 @@ def sh_source(out, step):
         return None
     runs = sorted(e for e in os.listdir(d) if os.path.isfile(os.path.join(d, e, "sh.nc")))
     return os.path.join(d, runs[0]) if runs else None
+
+
+def dem_source(out, step, frozen):
+    """The calibration's chosen run directory for a step with `dem_from`, or None (no step
+    else, or mu_r interpolated between grid points: no run has it); chuteflow sweep --dem-from
+    takes its DEM only for runs of the same DEM case."""
+    if step.get("dem_from") != "calibration" or not frozen or not frozen.get("run"):
+        return None
+    d = os.path.join(out, "calibration", frozen["run"])
+    return d if os.path.isfile(os.path.join(d, "dem.nc")) else None
 
 
 def needs(step):

@@ -209,9 +209,12 @@ def cost_rows(c):
         n, steps = vm.safe(vm.particles, r, default=0), vm.safe(vm.dem_steps, r)
         wd = ws.get("dem", math.nan)
         reused = "dem" not in r.times_file  # dem.nc seeded from another run: its time is counted there
+        taken = bool(r.times_file.get("dem", {}).get("taken_from"))  # another run's first records (--dem-from)
         shared = bool(r.times_file.get("sh", {}).get("taken_from"))  # sh.nc of a sibling run (paired --sh-from)
+        reused = reused or taken
         rows.append((os.path.relpath(root, c.out), n, N(vm.safe(vm.end_time, r)),
-                     N(wd, 4) + (" (reused)" if reused else ""), N(n * steps / wd),
+                     "taken" if taken else N(wd, 4) + (" (reused)" if reused else ""),
+                     "—" if taken else N(n * steps / wd),
                      "shared" if shared else N(ws.get("sh", math.nan), 3), N(ws.get("compare", math.nan), 3),
                      N(ws.get("report", math.nan), 3),
                      math.nan if reused else wd, n * steps, wd))
@@ -238,8 +241,9 @@ def section6(c):
                  "compare (s)", "report (s)"], [r[:8] for r in rows]), "",
           "Wall times from each run's run_times.toml (the last time each part ran; a reused part keeps its "
           "time). DEM wall time includes the settling of the heap. A reused dem.nc (a seeded directory) "
-          "lists the time of its first run; \"shared\": the sweep ran this SH case once and the run took its sh.nc "
-          "(chuteflow paired --sh-from).", ""]
+          "lists the time of its first run; \"taken\": the run's DEM is the first records of another run of the "
+          "same DEM case to a later end time, the same trajectory (chuteflow paired --dem-from); \"shared\": the "
+          "sweep ran this SH case once and the run took its sh.nc (chuteflow paired --sh-from).", ""]
     main = [r for r in rows if r[0] == "case1_40P1_h80"]
     if main:
         _, n, _, _, _, _, _, _, _, ps, wd = main[0]
