@@ -315,6 +315,8 @@ def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
             sub_note = " (none if the calibration's chosen run is reused)"
         elif st.get("seed_values"):  # always the run of the sweep it names
             sub_note = f" (none: {st['seed']}'s run is reused, not counted)"
+        elif st.get("dem_from"):
+            sub_note = f" (a run of the {st['dem_from']}'s chosen DEM case takes that DEM: counted here)"
         echo(f"  {st['name']:28s} {len(runs):2d} DEM runs, {sub:.3g} particle-steps{sub_note}")
         if not st.get("seed_values"):
             total += sub
