@@ -264,7 +264,7 @@ def attr(r, name, f="compare"):
 def wall_seconds(d):
     """Wall time of each part (run_times.toml); a part reused from a seeded directory
     (seeded_from.txt, written by scripts/validate-paper) or taken from a sibling run (its
-    `taken_from`, chuteflow paired --sh-from) takes that directory's time."""
+    `taken_from`, chuteflow paired --sh-from or --dem-from) takes that directory's time."""
     r = run(d)
     out = {}
     for k, v in r.times_file.items():
