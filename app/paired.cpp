@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/netcdf.hpp"
 #include "core/netcdf_dem.hpp"
+#include "core/netcdf_sh.hpp"
 #include "dem/run.hpp"
 
 namespace cf::app {
@@ -45,9 +46,8 @@ bool checkpoint_matches(const fs::path& f, const TomlValue& cur, const TomlValue
   try {
     nc::Reader r(f);
     const std::string text = r.att_text(nc::att_case);
-    StampRule rule = stamp_rule(Output::dem);
-    rule.ignored_keys.push_back("output.end_time");  // `dem --resume` may run further
-    return text.empty() || stamp_matches(parse_stamp(text), cur, raw, rule);
+    // `dem --resume` may run further
+    return text.empty() || stamp_matches(parse_stamp(text), cur, raw, prefix_stamp_rule(Output::dem));
   } catch (const std::exception&) {
     return false;
   }
@@ -240,23 +240,117 @@ int closure_stage(const PairedRequest& req, const RunOptions& o, const Case& c) 
   return compare_stage(req, o, c, sub / "sh.nc", sub / "compare.nc", "compare_closure");
 }
 
+// What another run's dem.nc or sh.nc holds of this run's: `why` not ("" when it does), how many
+// of its records are this run's, and its times. It does when it is a finished run of the same
+// solver case but for output.end_time (prefix_stamp_rule) whose records begin with this run's:
+// the DEM's step for step (dem::record_steps), the SH's at this run's output times; to this
+// run's end time, or all of them when it stopped at rest before. Both solvers step to each
+// record time and read the end time only to stop, so those records are the ones this run would
+// write (docs/dem.md, "Taking another run's DEM"; docs/savage-hutter.md, "Taking another run's SH").
+struct Prefix {
+  std::string why;
+  std::size_t records = 0;
+  std::vector<double> times;
+  std::string stop_reason;
+  bool same_case = false;  // the stamp matches with output.end_time too
+  bool whole() const { return records == times.size(); }
+};
+
+Prefix output_prefix(const fs::path& src, Output kind, const Case& c) {
+  Prefix p;
+  std::error_code ec;
+  if (!fs::is_regular_file(src, ec)) {
+    p.why = fmt::format("no {} there", src.filename().string());
+    return p;
+  }
+  try {
+    nc::Reader r(src);
+    if (r.status() != nc::status_complete) {
+      p.why = fmt::format("its status is \"{}\"", r.status());
+      return p;
+    }
+    const TomlValue stored = parse_stamp(r.att_text(nc::att_case)), cur = parse_stamp(c.resolved_text());
+    const std::string d = stamp_difference(stored, cur, c.raw, prefix_stamp_rule(kind));
+    if (!d.empty()) {
+      p.why = fmt::format("made from another {} case: {}", kind == Output::dem ? "DEM" : "SH", d);
+      return p;
+    }
+    p.same_case = stamp_matches(stored, cur, c.raw, stamp_rule(kind));
+    p.stop_reason = r.att_text(nc::att_stop_reason);
+    p.times = r.get_double(std::string(kind == Output::dem ? dem_nc::time.name : sh_nc::time.name));
+    // This run's record times: the DEM's as step numbers of its time step, the SH's as times.
+    std::vector<double> want;
+    double tol = 1e-9 * std::max(1.0, c.output.end_time);  // s: round-off of the SH's clock
+    if (kind == Output::dem) {
+      const double dt = r.att_double(dem_nc::att_time_step);
+      for (const long step : dem::record_steps(c, dt)) want.push_back(static_cast<double>(step) * dt);
+      tol = 0.5 * dt;
+    } else {
+      want = c.output_times();
+    }
+    p.records = std::min(p.times.size(), want.size());
+    for (std::size_t k = 0; k < p.records; ++k)
+      if (!(std::abs(p.times[k] - want[k]) < tol)) {
+        p.why = fmt::format("its record {} (t = {} s) is not one of this run's", k, p.times[k]);
+        return p;
+      }
+    if (p.records < want.size() && p.stop_reason != nc::stop_at_rest)
+      p.why = fmt::format("it ends at t = {} s, before this run's end", p.times.empty() ? 0.0 : p.times.back());
+    else if (p.records == 0)
+      p.why = "it has no records";
+  } catch (const std::exception& e) {
+    p.why = std::string("unreadable: ") + e.what();
+  }
+  return p;
+}
+
+// Take the other run's output at `dest` when output_prefix says it holds this run's: hard-linked
+// when it is of this very case, else its first records written here with this case as their
+// stamp. The time it took goes to run_times.toml with `taken_from`. True when taken.
+bool take_prefix(const fs::path& src, const fs::path& dest, Output kind, const Case& c, const Prefix& p,
+                 const fs::path& from_dir, const Log& log) {
+  const char* label = kind == Output::dem ? "dem" : "sh";
+  const char* what = kind == Output::dem ? "DEM" : "SH";
+  const double t0 = steady_seconds();
+  if (p.whole() && p.same_case) {
+    if (!link_or_copy(src, dest)) return false;
+    log.info("{}: taking {} (the same {} case)", label, src.string(), what);
+  } else {
+    const double stop = p.times[p.records - 1];
+    nc::copy_first_records(
+        src, dest, p.records,
+        {{std::string(nc::att_case), c.resolved_text()},
+         {std::string(nc::att_stop_reason), p.whole() ? p.stop_reason : std::string(nc::stop_end_time)},
+         {std::string(nc::att_status), std::string(nc::status_complete)},
+         {"history", fmt::format("{} the first {} records of {} (the same {} case, to t = {} s) taken by chuteflow {}",
+                                 utc_now(), p.records, fs::absolute(src).lexically_normal().string(), what,
+                                 p.times.back(), CHUTEFLOW_VERSION)}},
+        {{std::string(nc::att_stop_time), stop}});
+    log.info("{}: taking the first {} records of {} (the same {} case, to t = {:.4g} s)", label, p.records,
+             src.string(), what, stop);
+  }
+  Child taken;
+  taken.label = label;
+  taken.exit_code = 0;
+  taken.wall_seconds = steady_seconds() - t0;
+  record_times(dest.parent_path(), {taken}, from_dir);
+  return true;
+}
+
 // --sh-from: what DIR/sh.nc of the other run directory offers this run.
 enum class ShFrom { taken, wait, absent };
 
-// Hard-link (else copy) the other directory's sh.nc over this one's when it is finished with
-// this case's SH (and, with --force, written after `since`: not a file the force is meant to
-// redo); `wait` while a run holds that directory.
+// Take the other directory's sh.nc (or its first records, take_prefix) when it holds this case's
+// SH (and, with --force, was written after `since`: not a file the force is meant to redo);
+// `wait` while a run holds that directory.
 ShFrom take_sh_from(const PairedRequest& req, const Case& c, const RunOptions& o, fs::file_time_type since) {
-  const fs::path src = req.sh_from / "sh.nc", dest = req.dir / "sh.nc";
+  const fs::path src = req.sh_from / "sh.nc";
   std::error_code ec;
   const bool fresh = !o.force || fs::last_write_time(src, ec) >= since;
-  if (sh_finished_in(req.sh_from, c) && fresh && !ec && link_or_copy(src, dest)) {
-    o.log.info("sh: taking {} (the same SH case)", src.string());
-    Child taken;
-    taken.label = "sh";
-    taken.exit_code = 0;
-    record_times(req.dir, {taken}, req.sh_from);
-    return ShFrom::taken;
+  if (fresh && !ec) {
+    const Prefix p = output_prefix(src, Output::sh, c);
+    if (p.why.empty() && take_prefix(src, req.dir / "sh.nc", Output::sh, c, p, req.sh_from, o.log))
+      return ShFrom::taken;
   }
   return run_in_progress(req.sh_from) ? ShFrom::wait : ShFrom::absent;
 }
@@ -272,78 +366,15 @@ bool wait_for_sh_from(const PairedRequest& req, const Case& c, const RunOptions&
   }
 }
 
-// --dem-from: why DIR/dem.nc does not hold this run's DEM, "" when it does, and how many of its
-// records are this run's. It does when it is a finished run of the same DEM case but for
-// output.end_time (app/stamp.hpp) whose records begin with this run's, step for step
-// (dem::record_steps): to this run's end time, or all of them when it stopped at rest before.
-// The DEM reads its end time only to stop, so those records are the ones this run would write
-// (docs/dem.md, "Taking another run's DEM").
-std::string dem_prefix(const fs::path& src, const Case& c, std::size_t& records) {
-  std::error_code ec;
-  if (!fs::is_regular_file(src, ec)) return "no dem.nc there";
-  try {
-    nc::Reader r(src);
-    if (r.status() != nc::status_complete) return fmt::format("its status is \"{}\"", r.status());
-    StampRule rule = stamp_rule(Output::dem);
-    rule.ignored_keys.push_back("output.end_time");
-    const std::string d =
-        stamp_difference(parse_stamp(r.att_text(nc::att_case)), parse_stamp(c.resolved_text()), c.raw, rule);
-    if (!d.empty()) return "made from another DEM case: " + d;
-    const double dt = r.att_double(dem_nc::att_time_step);
-    const std::vector<double> times = r.get_double(std::string(dem_nc::time.name));
-    const std::vector<long> steps = dem::record_steps(c, dt);
-    records = std::min(times.size(), steps.size());
-    for (std::size_t k = 0; k < records; ++k)
-      if (std::lround(times[k] / dt) != steps[k])
-        return fmt::format("its record {} (t = {} s) is not one of this run's", k, times[k]);
-    if (records < steps.size() && r.att_text(nc::att_stop_reason) != nc::stop_at_rest)
-      return fmt::format("it ends at t = {} s, before this run's end", times.empty() ? 0.0 : times.back());
-    return records > 0 ? "" : "it has no records";
-  } catch (const std::exception& e) {
-    return std::string("unreadable: ") + e.what();
-  }
-}
-
-// Take DIR/dem.nc as this run's DEM when dem_prefix says it holds it: hard-linked when it is
-// of this very case, else its first records written here with this case as their stamp. The
-// time it took goes to run_times.toml with `taken_from`. True when taken.
+// --dem-from: DIR/dem.nc (or its first records) when it holds this run's DEM. True when taken.
 bool take_dem_from(const PairedRequest& req, const Case& c, const RunOptions& o) {
-  const fs::path src = req.dem_from / "dem.nc", dest = req.dir / "dem.nc";
-  std::size_t records = 0;
-  const std::string why = dem_prefix(src, c, records);
-  if (!why.empty()) {
-    o.log.info("dem: not taking {}: {}", src.string(), why);
+  const fs::path src = req.dem_from / "dem.nc";
+  const Prefix p = output_prefix(src, Output::dem, c);
+  if (!p.why.empty()) {
+    o.log.info("dem: not taking {}: {}", src.string(), p.why);
     return false;
   }
-  const double t0 = steady_seconds();
-  nc::Reader r(src);
-  const std::vector<double> times = r.get_double(std::string(dem_nc::time.name));
-  const bool whole = records == times.size();
-  const TomlValue cur = parse_stamp(c.resolved_text());
-  if (whole && stamp_matches(parse_stamp(r.att_text(nc::att_case)), cur, c.raw, stamp_rule(Output::dem))) {
-    if (!link_or_copy(src, dest)) return false;
-    o.log.info("dem: taking {} (the same DEM case)", src.string());
-  } else {
-    const double stop = times[records - 1];
-    const std::string reason = whole ? r.att_text(nc::att_stop_reason) : std::string(nc::stop_end_time);
-    nc::copy_first_records(
-        src, dest, records,
-        {{std::string(nc::att_case), c.resolved_text()},
-         {std::string(nc::att_stop_reason), reason},
-         {std::string(nc::att_status), std::string(nc::status_complete)},
-         {"history",
-          fmt::format("{} the first {} records of {} (the same DEM case, to t = {} s) taken by chuteflow {}", utc_now(),
-                      records, fs::absolute(src).lexically_normal().string(), times.back(), CHUTEFLOW_VERSION)}},
-        {{std::string(nc::att_stop_time), stop}});
-    o.log.info("dem: taking the first {} records of {} (the same DEM case, to t = {:.4g} s)", records, src.string(),
-               stop);
-  }
-  Child taken;
-  taken.label = "dem";
-  taken.exit_code = 0;
-  taken.wall_seconds = steady_seconds() - t0;
-  record_times(req.dir, {taken}, req.dem_from);
-  return true;
+  return take_prefix(src, req.dir / "dem.nc", Output::dem, c, p, req.dem_from, o.log);
 }
 
 }  // namespace
@@ -376,6 +407,8 @@ bool link_or_copy(const fs::path& from, const fs::path& to) {
   fs::remove(temp, rm);
   return false;
 }
+
+bool sh_held_in(const fs::path& dir, const Case& c) { return output_prefix(dir / "sh.nc", Output::sh, c).why.empty(); }
 
 bool sh_finished_in(const fs::path& dir, const Case& c) {
   OutputState s = inspect_output(dir / "sh.nc", Output::sh, parse_stamp(c.resolved_text()), c.raw, c.output.end_time);

@@ -66,6 +66,10 @@ bool paired_complete(const std::filesystem::path& dir, const Case& c, bool with_
 // DIR/sh.nc is a finished SH run of case c (its status complete, its stamp c's SH case).
 bool sh_finished_in(const std::filesystem::path& dir, const Case& c);
 
+// DIR/sh.nc holds case c's SH: a finished SH run of it, or of the same SH case to a later end
+// time (its first records are this one's; paired --sh-from takes them).
+bool sh_held_in(const std::filesystem::path& dir, const Case& c);
+
 // Put `from` at `to` as a hard link (else a copy), through a temporary and a rename, so that
 // `to` is whole or absent; false (and nothing left behind) if neither could be made.
 bool link_or_copy(const std::filesystem::path& from, const std::filesystem::path& to);

@@ -101,6 +101,12 @@ StampRule stamp_rule(Output o) {
   return r;
 }
 
+StampRule prefix_stamp_rule(Output o) {
+  StampRule r = stamp_rule(o);
+  r.ignored_keys.push_back("output.end_time");
+  return r;
+}
+
 TomlValue parse_stamp(std::string_view text) {
   try {
     return parse_toml(text, "case attribute");  // nesting bounded before the parser recurses

@@ -26,6 +26,10 @@ struct StampRule {
 };
 
 StampRule stamp_rule(Output o);
+// The rule for an output whose records may begin those of a run of the same case to another end
+// time (a checkpoint to resume, another run's records to take): stamp_rule without
+// output.end_time, which the solvers read only to stop.
+StampRule prefix_stamp_rule(Output o);
 
 // Parse a stored `case` attribute; an unparsable text parses to an empty table.
 TomlValue parse_stamp(std::string_view text);

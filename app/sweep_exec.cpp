@@ -164,11 +164,11 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
     while (!stopped && next < todo.size() && static_cast<int>(running.size()) < sl.jobs) {
       const std::size_t i = todo[next];
       const SweepRun& run = s.runs[i];
-      // Its SH: the first run of its SH case's, or a finished one of that case in --sh-from.
+      // Its SH: the first run of its SH case's, or --sh-from's when it holds that case's SH.
       fs::path shared;
       if (sh_from[i] >= 0)
         shared = dir / s.runs[static_cast<std::size_t>(sh_from[i])].name;
-      else if (!sh_source.empty() && sh_finished_in(sh_source, cases[i]))
+      else if (!sh_source.empty() && sh_held_in(sh_source, cases[i]))
         shared = sh_source;
       // A run that takes its SH from one just started waits until that one holds its directory's
       // lock, so that it waits for that SH instead of running its own (paired --sh-from).

@@ -11,6 +11,7 @@
 // e = mu_law - mu, robust to the dilute cells' outliers; c is 1.4826 times the weighted median
 // absolute residual of the moving samples after a least-squares pass (at least min_scale).
 #include <span>
+#include <vector>
 
 #include "savage_hutter/friction_pouliquen.hpp"
 
@@ -36,6 +37,7 @@ struct FitOptions {
   double min_scale = 0.005;      // lower bound of the Cauchy scale c (exact data: residuals 0)
   double rest_expectile = 0.95;  // tau of the static branch's envelope
   double fixed_beta = 0;         // > 0: beta held at this value (the static branch not identified)
+  double stop_below_L = 0;       // m: the search ends at its first iterate with L below this
   int max_evaluations = 4000;
 };
 
@@ -49,6 +51,12 @@ struct FitResult {
   int evaluations = 0;
   bool converged = false;
 };
+
+// The loss's residuals f (one per sample) and their Jacobian J (samples x 5, row-major) in the
+// unknowns x = (log tan d1, log(tan d2 - tan d1), log beta, log L, sqrt Gamma) at x, with the
+// Cauchy scale `scale` (<= 0: least squares): what fit_law's Levenberg-Marquardt minimises.
+void loss_residuals(std::span<const Sample> samples, std::span<const double, 5> x, double scale, const FitOptions& o,
+                    std::vector<double>& f, std::vector<double>& J);
 
 // Fit from `start`; throws RunError if there are fewer than ten moving samples or, beta free,
 // none at rest.

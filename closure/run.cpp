@@ -21,7 +21,9 @@ Result analyse(const fs::path& compare_nc) {
   r.measured = measure(compare_nc);
   const Measurement& m = r.measured;
   const Law start = starting_law(m.samples, m.mean_diameter);
-  r.fit = fit_law(m.samples, start);
+  FitOptions joint;
+  joint.stop_below_L = min_L_diameters * m.mean_diameter;  // beta is then held (below): no need to go on
+  r.fit = fit_law(m.samples, start, joint);
   r.L_joint = r.fit.law.L;
   if (r.fit.law.L < min_L_diameters * m.mean_diameter) {
     FitOptions o;

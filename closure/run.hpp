@@ -19,9 +19,10 @@ struct Result {
   // The samples at rest identify L only if they reach the static limit. Where the joint fit
   // puts L below min_L_diameters mean diameters (the cells at rest hold less friction than any
   // static limit: supported by the dam or the deposit, or on the flat run-out), beta is held at
-  // the case's sh.pouliquen_beta and the moving samples alone are fitted (docs/closure.md).
+  // the case's sh.pouliquen_beta and the moving samples alone are fitted (docs/closure.md); the
+  // joint search ends at its first iterate there.
   bool beta_fixed = false;
-  double L_joint = 0;  // L of the joint fit, m
+  double L_joint = 0;  // L of the joint fit where it ended, m
 };
 inline constexpr double min_L_diameters = 0.1;
 

@@ -27,11 +27,13 @@ Result run(const std::string& args) { return cf::test::run_cli(args); }
 void write(const fs::path& f, const std::string& text) { std::ofstream(f) << text; }
 
 // The [dem] table of DIR/run_times.toml, as text.
-std::string dem_times(const fs::path& dir) {
+// The [part] table of DIR/run_times.toml ("" if none).
+std::string part_times(const fs::path& dir, const std::string& part) {
   const std::string t = cf::test::read_text(dir / "run_times.toml");
-  const auto at = t.find("[dem]");
+  const auto at = t.find("[" + part + "]");
   return at == std::string::npos ? "" : t.substr(at, t.find("\n[", at + 1) - at);
 }
+std::string dem_times(const fs::path& dir) { return part_times(dir, "dem"); }
 
 const std::string tiny =
     " --set output.end_time=0.02 --set release.particles=20 --set sh.cells_s=64 --set sh.cells_y=16";
@@ -202,23 +204,32 @@ TEST(PairedCli, ASweepOverDemKeysRunsTheShOnce) {
   fs::remove_all(d);
 }
 
-// paired --dem-from: a run of the same DEM case to a later end time holds this run's DEM in its
-// first records, to the bit (the DEM reads its end time only to stop); the same case to the same
-// end is hard-linked; another DEM case, or a run that ends too early, is not taken and the DEM
-// runs here. sweep --dem-from gives it to each run, which takes it only for its own DEM case.
-TEST(PairedCli, ARunTakesTheFirstRecordsOfALongerRunOfItsDemCase) {
+// paired --dem-from and --sh-from: a run of the same DEM (SH) case to a later end time holds this
+// run's DEM (SH) in its first records, to the bit (both solvers read their end time only to
+// stop); the same case to the same end is hard-linked; another DEM case, or a run that ends too
+// early, is not taken and the DEM runs here. sweep --dem-from gives it to each run, which takes
+// it only for its own DEM case; sweep --sh-from, the SH's first records to the runs of its case.
+TEST(PairedCli, ARunTakesTheFirstRecordsOfALongerRunOfItsDemAndShCases) {
   const fs::path d = fresh_dir("dem_from");
   const std::string to = " --set output.end_time=";
   Result r = run("paired --out " + (d / "long").string() + tiny + to + "0.04 -q");
   ASSERT_EQ(r.code, 0) << r.out;
   r = run("paired --out " + (d / "direct").string() + tiny + " -q");
   ASSERT_EQ(r.code, 0) << r.out;
-  r = run("paired --out " + (d / "cut").string() + tiny + " --dem-from " + (d / "long").string());
+  r = run("paired --out " + (d / "cut").string() + tiny + " --dem-from " + (d / "long").string() + " --sh-from " +
+          (d / "long").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("dem: taking the first"), std::string::npos) << r.out;
-  EXPECT_EQ(cf::test::first_difference(d / "direct" / "dem.nc", d / "cut" / "dem.nc", {"history"}), "");
-  EXPECT_LT(cf::nc::Reader(d / "cut" / "dem.nc").dim("time"), cf::nc::Reader(d / "long" / "dem.nc").dim("time"));
+  EXPECT_NE(r.out.find("sh: taking the first"), std::string::npos) << r.out;
+  // Apart from what the runs' own clocks and thread counts wrote: the history, dem.nc's `release`
+  // (the settling's wall time) and sh.nc's `case` (the SH child's has the paired run's thread
+  // split, sh.threads, a key without effect that the stamps ignore).
+  for (const auto& [f, own] : {std::pair{"dem.nc", "release"}, std::pair{"sh.nc", "case"}}) {
+    EXPECT_EQ(cf::test::first_difference(d / "direct" / f, d / "cut" / f, {"history", own}), "") << f;
+    EXPECT_LT(cf::nc::Reader(d / "cut" / f).dim("time"), cf::nc::Reader(d / "long" / f).dim("time")) << f;
+  }
   EXPECT_NE(dem_times(d / "cut").find("taken_from = \"../long\""), std::string::npos);
+  EXPECT_NE(part_times(d / "cut", "sh").find("taken_from = \"../long\""), std::string::npos);
   r = run("paired --out " + (d / "cut").string() + tiny);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("dem: reusing"), std::string::npos) << r.out;
@@ -239,9 +250,18 @@ TEST(PairedCli, ARunTakesTheFirstRecordsOfALongerRunOfItsDemCase) {
           (d / "long").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(cf::test::first_difference(d / "direct" / "dem.nc", d / "k" / "01_dem.normal_stiffness=1200.0" / "dem.nc",
-                                       {"history", "case"}),
+                                       {"history", "case", "release"}),
             "");
   EXPECT_EQ(dem_times(d / "k" / "02_dem.normal_stiffness=2400.0").find("taken_from"), std::string::npos);
+  // sweep --sh-from a longer run: the sweep's SH case is that run's, so its first run takes the
+  // first records and the second shares them.
+  r = run("sweep " + (d / "k.toml").string() + " -q --out " + (d / "ks").string() + tiny + " --sh-from " +
+          (d / "long").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* k : {"01_dem.normal_stiffness=1200.0", "02_dem.normal_stiffness=2400.0"})
+    EXPECT_EQ(cf::test::first_difference(d / "direct" / "sh.nc", d / "ks" / k / "sh.nc", {"history", "case"}), "") << k;
+  EXPECT_NE(part_times(d / "ks" / "01_dem.normal_stiffness=1200.0", "sh").find("taken_from = \"../../long\""),
+            std::string::npos);
   r = run("paired --out " + (d / "none").string() + tiny + " --dem-from " + (d / "absent").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--dem-from"), std::string::npos) << r.out;

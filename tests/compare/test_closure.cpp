@@ -4,6 +4,7 @@
 // fragment; bad input exits 2 naming the file.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -27,6 +28,7 @@ namespace fs = std::filesystem;
 // The law the synthetic DEM follows: deliberately away from the fit's start (glass beads:
 // beta 0.136, Gamma 0.77, L = 0.65 d).
 constexpr Law truth{20.0, 32.0, 0.2, 0.004, 0.5};
+constexpr double deg = std::numbers::pi / 180.0;
 
 // compare.nc on an 8 x 48 grid of the default case's incline (upstream of the dam, no solid
 // cell), three records. Even rows move: h from 1.1 to 6.1 cm along s and Fr from 0.1 to 3 across
@@ -124,6 +126,49 @@ TEST(Closure, LeastSquaresAloneIsPulledByTheOutliers) {
       std::max({std::abs(l.delta1_deg / truth.delta1_deg - 1), std::abs(l.delta2_deg / truth.delta2_deg - 1),
                 std::abs(l.beta / truth.beta - 1), std::abs(l.L / truth.L - 1), std::abs(l.gamma / truth.gamma - 1)});
   EXPECT_GT(worst, 0.02);
+}
+
+TEST(Closure, TheLossJacobianIsTheDerivativeOfItsResiduals) {
+  // fit_law's Levenberg-Marquardt takes the Jacobian analytically (closure/fit.cpp). Against
+  // central differences of the residuals at a law away from the truth, moving and resting
+  // samples, both branches of the expectile, least squares and Cauchy, beta free and held: the
+  // difference's truncation error is O(eps^2) = 1e-12 relative and its round-off ~1e-16 / eps =
+  // 1e-10, so 1e-7 of the column's scale separates a right derivative from a wrong one (any
+  // slip is O(1)).
+  const test::TempDir dir("closure_jacobian");
+  const Measurement m = measure(write_synthetic(dir));
+  const std::array<double, 5> x0{std::log(std::tan(24.0 * deg)), std::log(0.3), std::log(0.15), std::log(0.003),
+                                 std::sqrt(0.6)};
+  for (const double scale : {0.0, 0.02})
+    for (const double beta : {0.0, 0.2}) {
+      FitOptions o;
+      o.fixed_beta = beta;
+      std::vector<double> f, J, fp, fm, unused;
+      loss_residuals(m.samples, x0, scale, o, f, J);
+      ASSERT_EQ(J.size(), 5 * m.samples.size());
+      for (std::size_t k = 0; k < 5; ++k) {
+        const double eps = 1e-6;
+        std::array<double, 5> xp = x0, xm = x0;
+        xp[k] += eps;
+        xm[k] -= eps;
+        loss_residuals(m.samples, xp, scale, o, fp, unused);
+        loss_residuals(m.samples, xm, scale, o, fm, unused);
+        double column = 0, worst = 0;
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          column = std::max(column, std::abs(J[i * 5 + k]));
+          // A resting sample that crosses e = 0 within +-eps has a kink (the expectile's
+          // factor): its difference is not a derivative.
+          if ((fp[i] > 0) != (fm[i] > 0)) continue;
+          worst = std::max(worst, std::abs((fp[i] - fm[i]) / (2 * eps) - J[i * 5 + k]));
+        }
+        if (k == 2 && beta > 0) {
+          EXPECT_EQ(column, 0.0) << "beta held: its column is zero";
+          continue;
+        }
+        EXPECT_GT(column, 0.0) << "unknown " << k;
+        EXPECT_LT(worst, 1e-7 * column) << "unknown " << k << ", scale " << scale << ", beta " << beta;
+      }
+    }
 }
 
 TEST(Closure, BadInputExitsTwoNamingTheFile) {

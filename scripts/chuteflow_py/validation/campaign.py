@@ -48,7 +48,7 @@ P1, P2 = 0.65, 0.81
 def plan(out, smoke):
     """The steps in the order of the document. Each: name, kind (sweep/paired), source file, dir,
     overrides, `seed` (where finished DEM outputs may be taken from), `sh_from` (a sweep whose
-    finished SH its runs may take), `dem_from` (the calibration, whose chosen run's DEM the runs
+    finished SH its runs may take, or its first records when it ran further), `dem_from` (the calibration, whose chosen run's DEM the runs
     of that DEM case take to their end time), `closure` (paired --closure) and `alone` (runs with every
     slot; scripts/validate-paper starts the others as their needs finish, two at once on two
     cores: campaign.startable)."""
@@ -74,9 +74,10 @@ def plan(out, smoke):
                 set=dams + [stations(P2)], closure=True, seed="dams_45P2", seed_values={"dam.height": 0.08})]
           if not smoke else []),
         # Its k_n = 1200 N/m run is the main case to 3 s: it takes the first records of the
-        # calibration's chosen run (chuteflow sweep --dem-from; `dem_from`).
+        # calibration's chosen run (chuteflow sweep --dem-from; `dem_from`). Its SH case is the
+        # calibration's to 3 s: its runs take the first records of that SH (`sh_from`).
         dict(name="stiffness", kind="sweep", src=sw("normal_stiffness.toml"), frozen=True, set=sens + [stations(P1)],
-             dem_from="calibration"),
+             dem_from="calibration", sh_from="calibration"),
         # The n and lambda sweeps change [dem] keys only: their SH is the stiffness sweep's, taken
         # from there when it has finished (chuteflow sweep --sh-from; `sh_from`).
         dict(name="rolling_exponent", kind="sweep", src=sw("rolling_exponent.toml"), frozen=True,
@@ -208,6 +209,10 @@ def read_frozen(path):
 
 
 # --- running -------------------------------------------------------------------------------
+
+# A run's outputs another run of the same case reuses, in the order chuteflow paired makes them.
+RUN_OUTPUTS = ("settled.nc", "dem.nc", "sh.nc", "compare.nc")
+
 
 def link_outputs(src_dir, dest_dir, names=("settled.nc", "dem.nc")):
     """Hard-link (or copy) finished outputs into a run directory that lacks them; chuteflow

@@ -243,7 +243,8 @@ def section6(c):
           "time). DEM wall time includes the settling of the heap. A reused dem.nc (a seeded directory) "
           "lists the time of its first run; \"taken\": the run's DEM is the first records of another run of the "
           "same DEM case to a later end time, the same trajectory (chuteflow paired --dem-from); \"shared\": the "
-          "sweep ran this SH case once and the run took its sh.nc (chuteflow paired --sh-from).", ""]
+          "campaign ran this SH case once and the run took its sh.nc, or its first records where it ran further "
+          "(chuteflow paired --sh-from).", ""]
     main = [r for r in rows if r[0] == "case1_40P1_h80"]
     if main:
         _, n, _, _, _, _, _, _, _, ps, wd = main[0]
