@@ -7,7 +7,7 @@
 #include <numbers>
 #include <numeric>
 #include <unsupported/Eigen/LevenbergMarquardt>
-#include <utility>
+#include <unsupported/Eigen/NumericalDiff>
 #include <vector>
 
 #include "core/error.hpp"
@@ -43,75 +43,39 @@ Law to_law(const sh::Pouliquen& p) { return {std::atan(p.tan1) / deg, std::atan(
 // Residuals f_i with sum f_i^2 the loss: sqrt(w) e (least squares, scale <= 0) or the Cauchy
 // form sqrt(w) c sign(e) sqrt(log(1 + (e / c)^2)); a sample at rest below mu_s (e > 0) counts
 // with the factor (1 - tau) / tau of one above it (the tau-expectile: mu_s is the envelope).
-// The Jacobian is analytic (df): one pass over the samples where central differences take ten.
 struct Residuals : Eigen::DenseFunctor<double> {
   std::span<const Sample> samples;
   std::vector<double> root_w;
-  double scale, below, fixed_beta, min_L;  // below = sqrt((1 - tau) / tau)
-  Residuals(std::span<const Sample> s, std::vector<double> rw, double c, const FitOptions& o)
+  double scale, below, fixed_beta;  // below = sqrt((1 - tau) / tau)
+  Residuals(std::span<const Sample> s, std::vector<double> rw, double c, double tau, double beta)
       : DenseFunctor<double>(5, static_cast<int>(s.size())),
         samples(s),
         root_w(std::move(rw)),
         scale(c),
-        below(std::sqrt((1.0 - o.rest_expectile) / o.rest_expectile)),
-        fixed_beta(o.fixed_beta),
-        min_L(o.stop_below_L) {}
-  // rho(e) of the loss and its derivative d rho / d e (1 at e = 0 in both forms).
-  std::pair<double, double> rho(double e) const {
-    if (!(scale > 0)) return {e, 1.0};
-    const double z2 = (e / scale) * (e / scale), l = std::log1p(z2), root = std::sqrt(l);
-    if (root == 0) return {e, 1.0};
-    return {std::copysign(scale * root, e), std::abs(e) / (scale * root * (1.0 + z2))};
-  }
-  double weight(std::size_t i, double e) const { return root_w[i] * (!samples[i].moving && e > 0 ? below : 1.0); }
+        below(std::sqrt((1.0 - tau) / tau)),
+        fixed_beta(beta) {}
   int operator()(const InputType& x, ValueType& f) const {
     const sh::Pouliquen p = from_x(x, fixed_beta);
     for (std::size_t i = 0; i < samples.size(); ++i) {
       const double e = law_mu(p, samples[i]) - samples[i].mu;
-      f[static_cast<Eigen::Index>(i)] = weight(i, e) * rho(e).first;
-    }
-    return 0;
-  }
-  // d f_i / d x_k through mu_law (docs/closure.md): with D = tan d2 - tan d1,
-  // mu_d = tan d1 + D / (q + 1), q = beta h / (L (Fr + Gamma)); mu_s = tan d1 + D / (1 + h / L).
-  // Eigen evaluates it at each accepted iterate: one with L below min_L ends the search there
-  // (FitOptions::stop_below_L).
-  int df(const InputType& x, JacobianType& J) const {
-    const sh::Pouliquen p = from_x(x, fixed_beta);
-    if (p.L < min_L) return -1;
-    const double D = p.tan2 - p.tan1, beta_free = fixed_beta > 0 ? 0.0 : 1.0;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      const Sample& s = samples[i];
-      const auto row = static_cast<Eigen::Index>(i);
-      const double e = law_mu(p, s) - s.mu, g = weight(i, e) * rho(e).second;
-      double d[5] = {p.tan1, 0, 0, 0, 0};
-      if (s.moving) {
-        const double q = p.beta * s.h / (p.L * (s.froude + p.gamma)), dq = -D / ((q + 1.0) * (q + 1.0));
-        d[1] = D / (q + 1.0);
-        d[2] = beta_free * dq * q;
-        d[3] = -dq * q;
-        d[4] = -dq * q * 2.0 * x[4] / (s.froude + p.gamma);
-      } else {
-        const double r = s.h / p.L;
-        d[1] = D / (1.0 + r);
-        d[3] = D * r / ((1.0 + r) * (1.0 + r));
-      }
-      for (Eigen::Index k = 0; k < 5; ++k) J(row, k) = g * d[k];
+      const double r = scale > 0 ? std::copysign(scale * std::sqrt(std::log1p((e / scale) * (e / scale))), e) : e;
+      f[static_cast<Eigen::Index>(i)] = root_w[i] * r * (!samples[i].moving && e > 0 ? below : 1.0);
     }
     return 0;
   }
 };
 
-// sqrt of the weights normalised to a mean of 1 (the loss's scale does not depend on the units
-// of mass).
-std::vector<double> root_weights(std::span<const Sample> samples) {
-  double total = 0;
-  for (const Sample& s : samples) total += s.weight;
-  std::vector<double> root_w;
-  root_w.reserve(samples.size());
-  for (const Sample& s : samples) root_w.push_back(std::sqrt(s.weight * static_cast<double>(samples.size()) / total));
-  return root_w;
-}
+// The Jacobian by central differences (Eigen's NumericalDiff). Eigen takes it at each accepted
+// iterate, so that one with L below `min_L` ends the search there (FitOptions::stop_below_L).
+struct Jacobian : Eigen::NumericalDiff<Residuals, Eigen::Central> {
+  double min_L = 0;
+  Jacobian(const Residuals& f, double stop_below_L)
+      : Eigen::NumericalDiff<Residuals, Eigen::Central>(f), min_L(stop_below_L) {}
+  int df(const InputType& x, JacobianType& J) const {
+    if (from_x(x, fixed_beta).L < min_L) return -1;  // Eigen: LevenbergMarquardtSpace::UserAsked
+    return Eigen::NumericalDiff<Residuals, Eigen::Central>::df(x, J);
+  }
+};
 
 struct Moments {
   double rms_law = 0, mean = 0, rms_const = 0;
@@ -136,20 +100,6 @@ Moments moving_moments(std::span<const Sample> samples, const sh::Pouliquen& p) 
 }
 
 }  // namespace
-
-void loss_residuals(std::span<const Sample> samples, std::span<const double, 5> x, double scale, const FitOptions& o,
-                    std::vector<double>& f, std::vector<double>& J) {
-  const Residuals r(samples, root_weights(samples), scale, o);
-  const Eigen::VectorXd at = Eigen::Map<const Eigen::VectorXd>(x.data(), 5);
-  Eigen::VectorXd fv(r.values());
-  Eigen::MatrixXd Jm(r.values(), 5);
-  r(at, fv);
-  if (r.df(at, Jm) < 0) throw RunError("closure: L below FitOptions::stop_below_L");
-  f.assign(fv.data(), fv.data() + fv.size());
-  J.resize(f.size() * 5);
-  for (std::size_t i = 0; i < f.size(); ++i)
-    for (std::size_t k = 0; k < 5; ++k) J[i * 5 + k] = Jm(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k));
-}
 
 sh::Pouliquen to_pouliquen(const Law& l) {
   sh::Pouliquen p;
@@ -199,11 +149,18 @@ FitResult fit_law(std::span<const Sample> samples, const Law& start, const FitOp
         fmt::format("closure: {} moving and {} resting samples; the fit needs at least 10 moving and 1 at "
                     "rest (h above two mean diameters)",
                     r.moving, r.resting));
-  const std::vector<double> root_w = root_weights(samples);
+  // Weights normalised to a mean of 1 (the loss's scale does not depend on the units of mass).
+  double total = 0;
+  for (const Sample& s : samples) total += s.weight;
+  std::vector<double> root_w;
+  root_w.reserve(samples.size());
+  for (const Sample& s : samples) root_w.push_back(std::sqrt(s.weight * static_cast<double>(samples.size()) / total));
+
   Eigen::VectorXd x = to_x(start);
   auto minimise = [&](double scale) {
-    Residuals f(samples, root_w, scale, o);
-    Eigen::LevenbergMarquardt<Residuals> lm(f);
+    Residuals f(samples, root_w, scale, o.rest_expectile, o.fixed_beta);
+    Jacobian df(f, o.stop_below_L);
+    Eigen::LevenbergMarquardt<Jacobian> lm(df);
     lm.setMaxfev(o.max_evaluations);
     lm.setXtol(1e-12);
     lm.setFtol(1e-14);

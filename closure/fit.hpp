@@ -11,7 +11,6 @@
 // e = mu_law - mu, robust to the dilute cells' outliers; c is 1.4826 times the weighted median
 // absolute residual of the moving samples after a least-squares pass (at least min_scale).
 #include <span>
-#include <vector>
 
 #include "savage_hutter/friction_pouliquen.hpp"
 
@@ -51,12 +50,6 @@ struct FitResult {
   int evaluations = 0;
   bool converged = false;
 };
-
-// The loss's residuals f (one per sample) and their Jacobian J (samples x 5, row-major) in the
-// unknowns x = (log tan d1, log(tan d2 - tan d1), log beta, log L, sqrt Gamma) at x, with the
-// Cauchy scale `scale` (<= 0: least squares): what fit_law's Levenberg-Marquardt minimises.
-void loss_residuals(std::span<const Sample> samples, std::span<const double, 5> x, double scale, const FitOptions& o,
-                    std::vector<double>& f, std::vector<double>& J);
 
 // Fit from `start`; throws RunError if there are fewer than ten moving samples or, beta free,
 // none at rest.

@@ -4,7 +4,6 @@
 // fragment; bad input exits 2 naming the file.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -28,13 +27,14 @@ namespace fs = std::filesystem;
 // The law the synthetic DEM follows: deliberately away from the fit's start (glass beads:
 // beta 0.136, Gamma 0.77, L = 0.65 d).
 constexpr Law truth{20.0, 32.0, 0.2, 0.004, 0.5};
-constexpr double deg = std::numbers::pi / 180.0;
 
 // compare.nc on an 8 x 48 grid of the default case's incline (upstream of the dam, no solid
 // cell), three records. Even rows move: h from 1.1 to 6.1 cm along s and Fr from 0.1 to 3 across
 // the records and rows; odd rows rest (u = 0) with mu = mu_s(h). A dilute outlier every 37th
 // moving cell (mu + 0.5) tests the robust loss.
-fs::path write_synthetic(const fs::path& dir) {
+// `rest_mu` >= 0: the cells at rest carry this friction instead of mu_s(h) (held by a dam, below
+// any static limit).
+fs::path write_synthetic(const fs::path& dir, double rest_mu = -1) {
   fs::create_directories(dir);
   const app::FullCase fc = app::load_case("", {});
   const Chute chute = fc.base.chute_geometry();
@@ -71,7 +71,7 @@ fs::path write_synthetic(const fs::path& dir) {
         const bool rest = j % 2 == 1;
         const double fr = rest ? 0.0 : 0.3 + 2.7 * static_cast<double>((k * ny + j) % 7) / 6.0;
         const double u = fr * std::sqrt(gravity * std::cos(chute.zeta(s[i])) * h);
-        double mu = rest ? p.static_limit(h) : law_mu(p, {h, fr, 0, 1, true});
+        double mu = rest ? (rest_mu >= 0 ? rest_mu : p.static_limit(h)) : law_mu(p, {h, fr, 0, 1, true});
         if (!rest && ++moving % 37 == 0) mu += 0.5;
         const double vals[7] = {h, u, 0.0, fr, mu, 1.0, 1.0};
         for (int q = 0; q < 7; ++q) f[q][c] = static_cast<float>(vals[q]);
@@ -128,47 +128,27 @@ TEST(Closure, LeastSquaresAloneIsPulledByTheOutliers) {
   EXPECT_GT(worst, 0.02);
 }
 
-TEST(Closure, TheLossJacobianIsTheDerivativeOfItsResiduals) {
-  // fit_law's Levenberg-Marquardt takes the Jacobian analytically (closure/fit.cpp). Against
-  // central differences of the residuals at a law away from the truth, moving and resting
-  // samples, both branches of the expectile, least squares and Cauchy, beta free and held: the
-  // difference's truncation error is O(eps^2) = 1e-12 relative and its round-off ~1e-16 / eps =
-  // 1e-10, so 1e-7 of the column's scale separates a right derivative from a wrong one (any
-  // slip is O(1)).
-  const test::TempDir dir("closure_jacobian");
-  const Measurement m = measure(write_synthetic(dir));
-  const std::array<double, 5> x0{std::log(std::tan(24.0 * deg)), std::log(0.3), std::log(0.15), std::log(0.003),
-                                 std::sqrt(0.6)};
-  for (const double scale : {0.0, 0.02})
-    for (const double beta : {0.0, 0.2}) {
-      FitOptions o;
-      o.fixed_beta = beta;
-      std::vector<double> f, J, fp, fm, unused;
-      loss_residuals(m.samples, x0, scale, o, f, J);
-      ASSERT_EQ(J.size(), 5 * m.samples.size());
-      for (std::size_t k = 0; k < 5; ++k) {
-        const double eps = 1e-6;
-        std::array<double, 5> xp = x0, xm = x0;
-        xp[k] += eps;
-        xm[k] -= eps;
-        loss_residuals(m.samples, xp, scale, o, fp, unused);
-        loss_residuals(m.samples, xm, scale, o, fm, unused);
-        double column = 0, worst = 0;
-        for (std::size_t i = 0; i < f.size(); ++i) {
-          column = std::max(column, std::abs(J[i * 5 + k]));
-          // A resting sample that crosses e = 0 within +-eps has a kink (the expectile's
-          // factor): its difference is not a derivative.
-          if ((fp[i] > 0) != (fm[i] > 0)) continue;
-          worst = std::max(worst, std::abs((fp[i] - fm[i]) / (2 * eps) - J[i * 5 + k]));
-        }
-        if (k == 2 && beta > 0) {
-          EXPECT_EQ(column, 0.0) << "beta held: its column is zero";
-          continue;
-        }
-        EXPECT_GT(column, 0.0) << "unknown " << k;
-        EXPECT_LT(worst, 1e-7 * column) << "unknown " << k << ", scale " << scale << ", beta " << beta;
-      }
-    }
+TEST(Closure, CellsAtRestBelowAnyStaticLimitHoldBetaAndEndTheJointSearchEarly) {
+  // Cells at rest with mu = 0.1 < tan(delta1) reach no static limit: the joint fit sends L to 0.
+  // It must end at its first iterate below 0.1 mean diameters (not run on towards 1e-30 m, as an
+  // unbounded search does), hold beta at the case's 0.136 and fit the moving cells, whose law
+  // sees beta / L only: that ratio, delta1, delta2 and Gamma of the truth within the 2 % of the
+  // test above.
+  const test::TempDir dir("closure_held");
+  write_synthetic(dir, 0.1);
+  RunOptions o;
+  o.log = Log::detect(Verbosity::quiet);
+  const Result r = run(dir, o);
+  ASSERT_TRUE(r.beta_fixed);
+  const double bound = min_L_diameters * r.measured.mean_diameter;
+  EXPECT_LT(r.L_joint, bound);
+  EXPECT_GT(r.L_joint, 1e-6 * bound) << "the joint search went on below the bound";
+  const Law& l = r.fit.law;
+  EXPECT_DOUBLE_EQ(l.beta, 0.136);
+  EXPECT_NEAR(l.beta / l.L, truth.beta / truth.L, 0.02 * truth.beta / truth.L);
+  EXPECT_NEAR(l.delta1_deg, truth.delta1_deg, 0.02 * truth.delta1_deg);
+  EXPECT_NEAR(l.delta2_deg, truth.delta2_deg, 0.02 * truth.delta2_deg);
+  EXPECT_NEAR(l.gamma, truth.gamma, 0.02 * truth.gamma);
 }
 
 TEST(Closure, BadInputExitsTwoNamingTheFile) {
