@@ -48,10 +48,10 @@ P1, P2 = 0.65, 0.81
 def plan(out, smoke):
     """The steps in the order of the document. Each: name, kind (sweep/paired), source file, dir,
     overrides, `seed` (where finished DEM outputs may be taken from), `sh_from` (a sweep whose
-    finished SH its runs may take, or its first records when it ran further), `dem_from` (the calibration, whose chosen run's DEM the runs
-    of that DEM case take to their end time), `closure` (paired --closure) and `alone` (runs with every
-    slot; scripts/validate-paper starts the others as their needs finish, two at once on two
-    cores: campaign.startable)."""
+    finished SH its runs may take, or its first records when it ran further), `dem_from` (the
+    calibration, whose chosen run's DEM the runs of that DEM case take to their end time),
+    `closure` (paired --closure) and `alone` (runs with every slot; scripts/validate-paper starts
+    the others as their needs finish, two at once on two cores: campaign.startable)."""
     mode = SMOKE if smoke else FULL
     c = mode["common"]
     main = [f"output.end_time={mode['end_main']}"] + c
