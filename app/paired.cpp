@@ -280,13 +280,14 @@ Prefix output_prefix(const fs::path& src, Output kind, const Case& c) {
     p.times = r.get_double(std::string(kind == Output::dem ? dem_nc::time.name : sh_nc::time.name));
     // This run's record times: the DEM's as step numbers of its time step, the SH's as times.
     std::vector<double> want;
-    double tol = 1e-9 * std::max(1.0, c.output.end_time);  // s: round-off of the SH's clock
+    double tol = 0;  // s
     if (kind == Output::dem) {
       const double dt = r.att_double(dem_nc::att_time_step);
       for (const long step : dem::record_steps(c, dt)) want.push_back(static_cast<double>(step) * dt);
-      tol = 0.5 * dt;
+      tol = 0.5 * dt;  // the same step
     } else {
       want = c.output_times();
+      tol = 1e-9 * std::max(1.0, c.output.end_time);  // the round-off of the SH's clock
     }
     p.records = std::min(p.times.size(), want.size());
     for (std::size_t k = 0; k < p.records; ++k)

@@ -21,11 +21,12 @@ Result analyse(const fs::path& compare_nc) {
   r.measured = measure(compare_nc);
   const Measurement& m = r.measured;
   const Law start = starting_law(m.samples, m.mean_diameter);
+  const double min_L = min_L_diameters * m.mean_diameter;
   FitOptions joint;
-  joint.stop_below_L = min_L_diameters * m.mean_diameter;  // beta is then held (below): no need to go on
+  joint.stop_below_L = min_L;  // beta is then held (below): no need to go on
   r.fit = fit_law(m.samples, start, joint);
   r.L_joint = r.fit.law.L;
-  if (r.fit.law.L < min_L_diameters * m.mean_diameter) {
+  if (r.fit.law.L < min_L) {
     FitOptions o;
     // The case's sh.pouliquen_beta (its default when absent), whatever sh.friction it chose.
     Case as_pouliquen = read_case_text(m.kase.resolved_text(), m.kase.source, {"sh.friction=\"pouliquen\""});
