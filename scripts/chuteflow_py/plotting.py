@@ -12,6 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.layout_engine import ConstrainedLayoutEngine  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from .page import write_atomic  # noqa: E402
@@ -23,7 +24,14 @@ def save(fig, run, name):
     os.makedirs(os.path.join(run.dir, "figures"), exist_ok=True)
     path = os.path.join(run.dir, "figures", name + ".png")
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
+    # A figure with the constrained layout already fits its artists inside itself: its layout is
+    # solved once and kept, and the figure drawn once. Saving it with the layout engine on, or
+    # cropped ("tight"), would draw it twice and solve the layout at each.
+    constrained = isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine)
+    if constrained:
+        fig.get_layout_engine().execute(fig)
+        fig.set_layout_engine(None)
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches=None if constrained else "tight")
     plt.close(fig)
     data = buf.getvalue()
     write_atomic(path, data)
