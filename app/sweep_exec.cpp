@@ -156,7 +156,9 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
   std::vector<Child> running;
   std::size_t next = 0, done = s.runs.size() - todo.size(), failed = 0;
   bool stopped = false;
-  while (next < todo.size() || !running.empty()) {
+  // Once stopped, the runs not yet started stay so: wait only for those running.
+  const auto more_to_start = [&] { return !stopped && next < todo.size(); };
+  while (more_to_start() || !running.empty()) {
     if (o.should_stop() && !stopped) {
       stopped = true;
       terminate_children(running);
@@ -203,7 +205,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
       it = running.erase(it);
     }
     pr.draw(done, failed, running.size(), false);
-    if (!running.empty() || next < todo.size()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!running.empty() || more_to_start()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   pr.draw(done, failed, 0, true);
   write_summary(s, dir, rec);

@@ -380,3 +380,40 @@ TEST(Faults, AStoppedDemSaysInterrupted) {
   EXPECT_TRUE(temporaries(d).empty());
   fs::remove_all(d);
 }
+
+// Ctrl-C in a sweep with runs not yet started: the running one stops, the others are not
+// started, and the sweep exits 130 listing them "not run" (it used to wait for them forever).
+TEST(Faults, AnInterruptedSweepStartsNoMoreRunsAndExits) {
+  const fs::path d = fresh_dir("sweep_sigint");
+  {
+    std::ofstream f(d / "sweep.toml");
+    f << "base = \"" << CHUTEFLOW_SOURCE_DIR << "/cases/chiou40_P1_h80.toml\"\n"
+      << "[sweep]\nmode = \"product\"\n[sweep.parameters]\n\"dam.height\" = [0.02, 0.04, 0.08]\n";
+  }
+  // Three runs one at a time, each of 1000 s simulated time: the first is still running when
+  // the signal comes, the other two have not started.
+  const pid_t sweep = start({"sweep", (d / "sweep.toml").string(), "--out", (d / "out").string(), "--jobs", "1",
+                             "--set", "output.end_time=1000", "--set", "release.particles=20", "--set",
+                             "output.stop_at_rest=false", "--set", "sh.cells_s=64", "--set", "sh.cells_y=16"},
+                            d / "sweep.out");
+  ASSERT_TRUE(wait_for([&] { return !children_of(sweep).empty() || gone(sweep); }, 60)) << read_text(d / "sweep.out");
+  ASSERT_FALSE(gone(sweep)) << read_text(d / "sweep.out");
+  ::kill(sweep, SIGINT);
+  // The paired run stops its solvers at their next step (under a second for 20 particles); the
+  // sweep then writes its manifest and exits: well within 60 s even on a loaded machine.
+  const bool ended = wait_for([&] { return gone(sweep); }, 60);
+  if (!ended) ::kill(sweep, SIGKILL);
+  int status = 0;
+  ::waitpid(sweep, &status, 0);
+  ASSERT_TRUE(ended) << "the interrupted sweep did not exit\n" << read_text(d / "sweep.out");
+  ASSERT_TRUE(WIFEXITED(status)) << read_text(d / "sweep.out");
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(d / "sweep.out");
+  const std::string manifest = read_text(d / "out" / "sweep_runs.toml");
+  std::size_t not_run = 0;
+  for (auto at = manifest.find("status = \"not run\""); at != std::string::npos;
+       at = manifest.find("status = \"not run\"", at + 1))
+    ++not_run;
+  EXPECT_EQ(not_run, 3u) << manifest;
+  EXPECT_FALSE(fs::exists(d / "out" / "03_dam.height=0.08" / "paired.log")) << "a run started after the signal";
+  fs::remove_all(d);
+}
