@@ -10,15 +10,18 @@ a temporary directory and check what it wrote:
 - the calibration froze mu_r (dem.rolling_friction) in calibration/frozen.toml and every later
   run's DEM used exactly that value with the EPSD rolling resistance (no per-case tuning);
 - docs/validation.md of the source tree was not touched (the smoke writes to its own folder).
+- first, SIGTERM to a second smoke campaign stops it as Ctrl-C does: exit 130, no process left.
 
     /usr/bin/python3 tests/validation/check_smoke.py SOURCE_DIR CHUTEFLOW_EXE
 """
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import tomllib
 
 from netCDF4 import Dataset
@@ -98,7 +101,57 @@ def check_frozen(out):
     return checked
 
 
+def processes_naming(text):
+    """Pids of the processes whose command line contains `text`."""
+    out = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                if text.encode() in f.read():
+                    out.append(int(pid))
+        except OSError:
+            pass
+    return out
+
+
+def check_stop(src, exe):
+    """SIGTERM to the script alone (as `kill` of a campaign run in the background, where SIGINT
+    is ignored) stops it as Ctrl-C does: its running step is stopped and waited for, exit 130,
+    no chuteflow process of the campaign left behind."""
+    out = tempfile.mkdtemp(prefix="chuteflow_validate_stop_")
+    try:
+        with open(os.path.join(out, "script.log"), "w") as log:
+            p = subprocess.Popen(["/usr/bin/python3", os.path.join(src, "scripts", "validate-paper"), "--smoke",
+                                  "--out", out, "--exe", exe], stdout=log, stderr=subprocess.STDOUT)
+        # The calibration sweep has started a paired run: a run directory with its log.
+        cal = os.path.join(out, "calibration")
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and p.poll() is None:
+            if os.path.isdir(cal) and any(os.path.exists(os.path.join(cal, e, "paired.log")) for e in os.listdir(cal)):
+                break
+            time.sleep(0.1)
+        if p.poll() is not None:
+            fail(f"the campaign ended (exit {p.returncode}) before it could be stopped")
+        p.send_signal(signal.SIGTERM)
+        try:
+            rc = p.wait(timeout=60)  # the solvers stop at their next step, well under a second here
+        except subprocess.TimeoutExpired:
+            p.kill()
+            fail("validate-paper did not stop within 60 s of SIGTERM")
+        text = open(os.path.join(out, "script.log")).read()
+        if rc != 130 or "interrupted" not in text:
+            fail(f"validate-paper stopped by SIGTERM exited {rc} (130 asked):\n{text[-2000:]}")
+        left = processes_naming(out)
+        if left:
+            for pid in left:
+                os.kill(pid, signal.SIGKILL)
+            fail(f"processes of the stopped campaign left running: {left}")
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
 def main(src, exe):
+    check_stop(src, exe)
     target = os.path.join(src, "docs", "validation.md")
     before = os.stat(target).st_mtime_ns if os.path.exists(target) else None
     out = tempfile.mkdtemp(prefix="chuteflow_validate_")
