@@ -16,7 +16,8 @@ int run_sweep(const CommonArgs& a) {
     fmt::print("{}\n", script.string());
     return exit_ok;
   }
-  return sweep_run(s, a.out_dir, a.overrides, a.run_options(), a.jobs, a.sh_from, a.dem_from);
+  const std::vector<std::filesystem::path> sh_from(a.sh_from_dirs.begin(), a.sh_from_dirs.end());
+  return sweep_run(s, a.out_dir, a.overrides, a.run_options(), a.jobs, sh_from, a.dem_from);
 }
 
 }  // namespace cf::app

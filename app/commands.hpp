@@ -15,13 +15,14 @@ struct CommonArgs {
   std::vector<std::string> overrides;
   bool verbose = false;
   bool quiet = false;
-  bool resume = false;                 // dem: continue from DIR/checkpoint.nc
-  bool force = false;                  // paired, sweep: redo finished parts
-  std::string emit;                    // sweep: "slurm" writes a job-array script instead of running
-  int jobs = 0;                        // sweep: paired runs at once (0: the usable cores / dem.threads)
-  std::vector<std::string> fragments;  // --with: case fragments merged before --set (fragment_overrides)
-  bool closure = false;                // paired: a second SH run with the fitted closure
-  std::string sh_from;   // paired, sweep: take a finished sh.nc of the same SH case from this run directory
+  bool resume = false;                    // dem: continue from DIR/checkpoint.nc
+  bool force = false;                     // paired, sweep: redo finished parts
+  std::string emit;                       // sweep: "slurm" writes a job-array script instead of running
+  int jobs = 0;                           // sweep: paired runs at once (0: the usable cores / dem.threads)
+  std::vector<std::string> fragments;     // --with: case fragments merged before --set (fragment_overrides)
+  bool closure = false;                   // paired: a second SH run with the fitted closure
+  std::string sh_from;                    // paired: take a finished sh.nc of the same SH case from this run directory
+  std::vector<std::string> sh_from_dirs;  // sweep: --sh-from, repeatable; each run takes the first of its SH case
   std::string dem_from;  // paired, sweep: take a finished dem.nc of the same DEM case (or its first records)
   RunOptions run_options() const;
 };

@@ -164,9 +164,10 @@ int main(int argc, char** argv) {
       ->add_option("--jobs", args.jobs,
                    "paired runs at once (default: the cores this process may use, divided by dem.threads)")
       ->check(CLI::Range(1, 4096));
-  sweep->add_option("--sh-from", args.sh_from,
-                    "a run directory whose finished SH the runs of its SH case take (paired --sh-from); the runs "
-                    "of one SH case run it once in any case");
+  sweep->add_option("--sh-from", args.sh_from_dirs,
+                    "a run directory whose finished SH the runs of its SH case take (paired --sh-from); "
+                    "repeatable, each run taking the first that holds its SH case; the runs of one SH case run it "
+                    "once in any case");
   sweep->add_option("--dem-from", args.dem_from,
                     "a run directory whose finished DEM the runs of its DEM case take, to their end time "
                     "(paired --dem-from)");

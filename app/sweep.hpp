@@ -72,11 +72,13 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
 std::vector<long> shared_sh_runs(const std::vector<Case>& cases);
 
 // jobs: paired runs at once (0: usable_cores() / dem.threads, one DEM thread each by default).
-// sh_from: a run directory (of another sweep or run) whose SH the first run of each SH case may
-// take (paired --sh-from); the later runs of that case take the first's. dem_from: a run
-// directory whose finished DEM each run takes if it is of that run's DEM case (paired --dem-from).
+// sh_from: run directories (of another sweep or run) whose SH the first run of each SH case may
+// take (paired --sh-from), the first that holds its case; the later runs of that case take the
+// first's. dem_from: a run directory whose finished DEM each run takes if it is of that run's DEM
+// case (paired --dem-from). DIR/sweep_runs.toml is rewritten as runs start ("running") and end,
+// so that it says at any time which runs are done, running or not started.
 int sweep_run(const Sweep& s, const std::filesystem::path& dir, const std::vector<std::string>& cli_overrides,
-              const RunOptions& o, int jobs = 0, const std::filesystem::path& sh_from = {},
+              const RunOptions& o, int jobs = 0, const std::vector<std::filesystem::path>& sh_from = {},
               const std::filesystem::path& dem_from = {});
 
 // `--emit slurm`: DIR/sweep.slurm, a Slurm job array of one `chuteflow paired` run per task into

@@ -89,10 +89,15 @@ struct Progress {
   }
 };
 
+// DIR/sweep_runs.toml: each run's status so far (done, running, failed, not run).
+void write_manifest(const Sweep& s, const fs::path& dir, const std::vector<RunRecord>& rec) {
+  nc::write_text_atomic(dir / "sweep_runs.toml", sweep_manifest(s.source.string(), s.mode, s.keys, rec));
+}
+
 void write_summary(const Sweep& s, const fs::path& dir, std::vector<RunRecord>& rec) {
   for (auto& r : rec) r.metrics = run_metrics(dir / r.name);
   nc::write_text_atomic(dir / "summary.csv", summary_csv(s.keys, rec));
-  nc::write_text_atomic(dir / "sweep_runs.toml", sweep_manifest(s.source.string(), s.mode, s.keys, rec));
+  write_manifest(s, dir, rec);
 }
 
 }  // namespace
@@ -126,11 +131,11 @@ std::vector<std::string> paired_argv(const Sweep& s, const SweepRun& run, const 
 }
 
 int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string>& cli, const RunOptions& o, int jobs,
-              const fs::path& sh_source, const fs::path& dem_source) {
+              const std::vector<fs::path>& sh_sources, const fs::path& dem_source) {
   validate_sweep(s, cli);
   std::error_code ec;
-  if (!sh_source.empty() && !fs::is_directory(sh_source, ec))
-    throw InputError(fmt::format("--sh-from {}: no such run directory", sh_source.string()));
+  for (const fs::path& src : sh_sources)
+    if (!fs::is_directory(src, ec)) throw InputError(fmt::format("--sh-from {}: no such run directory", src.string()));
   if (!dem_source.empty() && !fs::is_directory(dem_source, ec))
     throw InputError(fmt::format("--dem-from {}: no such run directory", dem_source.string()));
   ensure_run_dir(dir);
@@ -148,6 +153,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
     rec.push_back({run.name, run.values, finished ? "done" : "not run", "", {}});
     if (!finished) todo.push_back(i);
   }
+  write_manifest(s, dir, rec);
   const std::vector<long> sh_from = shared_sh_runs(cases);
   const SweepSlots sl = sweep_slots(usable_cores(), todo.size(), requested_dem_threads(s, cli), jobs);
   log.info("sweep: {} runs ({} to do), {} at once with {} DEM thread{} each; output in {}", s.runs.size(), todo.size(),
@@ -166,12 +172,15 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
     while (!stopped && next < todo.size() && static_cast<int>(running.size()) < sl.jobs) {
       const std::size_t i = todo[next];
       const SweepRun& run = s.runs[i];
-      // Its SH: the first run of its SH case's, or --sh-from's when it holds that case's SH.
+      // Its SH: the first run of its SH case's, or the first --sh-from that holds that case's SH.
       fs::path shared;
-      if (sh_from[i] >= 0)
+      if (sh_from[i] >= 0) {
         shared = dir / s.runs[static_cast<std::size_t>(sh_from[i])].name;
-      else if (!sh_source.empty() && sh_held_in(sh_source, cases[i]))
-        shared = sh_source;
+      } else {
+        const auto held = std::find_if(sh_sources.begin(), sh_sources.end(),
+                                       [&](const fs::path& src) { return sh_held_in(src, cases[i]); });
+        if (held != sh_sources.end()) shared = *held;
+      }
       // A run that takes its SH from one just started waits until that one holds its directory's
       // lock, so that it waits for that SH instead of running its own (paired --sh-from).
       const bool source_starting = sh_from[i] >= 0 && !fs::exists(shared / lock_name) &&
@@ -185,6 +194,8 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
       share_settled_cap(s, dir, rd);
       running.push_back(spawn(run.name, paired_argv(s, run, rd, cli, sl.dem_threads, o.force, shared, dem_source),
                               rd / "paired.log"));
+      rec[i].status = "running";
+      write_manifest(s, dir, rec);
     }
     poll_children(running);
     for (auto it = running.begin(); it != running.end();) {
@@ -203,6 +214,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
         log.warn("sweep: run {} failed (exit {}); log: {}", it->label, it->exit_code, it->log.string());
       }
       it = running.erase(it);
+      write_manifest(s, dir, rec);
     }
     pr.draw(done, failed, running.size(), false);
     if (!running.empty() || more_to_start()) std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -383,6 +383,7 @@ TEST(Faults, AStoppedDemSaysInterrupted) {
 
 // Ctrl-C in a sweep with runs not yet started: the running one stops, the others are not
 // started, and the sweep exits 130 listing them "not run" (it used to wait for them forever).
+// While it runs, its manifest lists the running run as such.
 TEST(Faults, AnInterruptedSweepStartsNoMoreRunsAndExits) {
   const fs::path d = fresh_dir("sweep_sigint");
   {
@@ -396,8 +397,19 @@ TEST(Faults, AnInterruptedSweepStartsNoMoreRunsAndExits) {
                              "--set", "output.end_time=1000", "--set", "release.particles=20", "--set",
                              "output.stop_at_rest=false", "--set", "sh.cells_s=64", "--set", "sh.cells_y=16"},
                             d / "sweep.out");
-  ASSERT_TRUE(wait_for([&] { return !children_of(sweep).empty() || gone(sweep); }, 60)) << read_text(d / "sweep.out");
+  const auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  // Once its first run has started, sweep_runs.toml says so, and that the others have not.
+  const fs::path manifest_file = d / "out" / "sweep_runs.toml";
+  ASSERT_TRUE(wait_for([&] { return count(read_text(manifest_file), "status = \"running\"") > 0 || gone(sweep); }, 60))
+      << read_text(d / "sweep.out");
   ASSERT_FALSE(gone(sweep)) << read_text(d / "sweep.out");
+  const std::string during = read_text(manifest_file);
+  EXPECT_EQ(count(during, "status = \"running\""), 1u) << during;
+  EXPECT_EQ(count(during, "status = \"not run\""), 2u) << during;
   ::kill(sweep, SIGINT);
   // The paired run stops its solvers at their next step (under a second for 20 particles); the
   // sweep then writes its manifest and exits: well within 60 s even on a loaded machine.
@@ -408,12 +420,8 @@ TEST(Faults, AnInterruptedSweepStartsNoMoreRunsAndExits) {
   ASSERT_TRUE(ended) << "the interrupted sweep did not exit\n" << read_text(d / "sweep.out");
   ASSERT_TRUE(WIFEXITED(status)) << read_text(d / "sweep.out");
   EXPECT_EQ(WEXITSTATUS(status), 130) << read_text(d / "sweep.out");
-  const std::string manifest = read_text(d / "out" / "sweep_runs.toml");
-  std::size_t not_run = 0;
-  for (auto at = manifest.find("status = \"not run\""); at != std::string::npos;
-       at = manifest.find("status = \"not run\"", at + 1))
-    ++not_run;
-  EXPECT_EQ(not_run, 3u) << manifest;
+  const std::string manifest = read_text(manifest_file);
+  EXPECT_EQ(count(manifest, "status = \"not run\""), 3u) << manifest;
   EXPECT_FALSE(fs::exists(d / "out" / "03_dam.height=0.08" / "paired.log")) << "a run started after the signal";
   fs::remove_all(d);
 }

@@ -162,7 +162,8 @@ TEST(PairedCli, ASweepOverTheDamSettlesTheCapOnce) {
 
 // A sweep over [dem] keys runs the SH once: every later run takes the first run's sh.nc (the
 // same file, hard-linked), also when the two run at once (the second waits for the first's SH),
-// and says so in run_times.toml. A sweep over a key the SH reads (the dam) runs each SH.
+// and says so in run_times.toml. A sweep over a key the SH reads (the dam) runs each SH, or takes
+// each from the --sh-from directory that holds its case.
 TEST(PairedCli, ASweepOverDemKeysRunsTheShOnce) {
   const fs::path d = fresh_dir("sweep_sh");
   write(d / "k.toml", "[sweep]\n[sweep.parameters]\n\"dem.normal_stiffness\" = [1200.0, 2400.0, 3600.0]\n");
@@ -191,6 +192,13 @@ TEST(PairedCli, ASweepOverDemKeysRunsTheShOnce) {
   r = run("sweep " + (d / "dam.toml").string() + " --jobs 2 -q --out " + (d / "dam").string() + tiny);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_FALSE(fs::equivalent(d / "dam" / "01_dam.height=0.04" / "sh.nc", d / "dam" / "02_dam.height=0.08" / "sh.nc"));
+  // sweep --sh-from twice, given in the other order: each run takes the SH of its own case.
+  r = run("sweep " + (d / "dam.toml").string() + " --jobs 2 -q --out " + (d / "dam2").string() + " --sh-from " +
+          (d / "dam" / "02_dam.height=0.08").string() + " --sh-from " + (d / "dam" / "01_dam.height=0.04").string() +
+          tiny);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* run : {"01_dam.height=0.04", "02_dam.height=0.08"})
+    EXPECT_TRUE(fs::equivalent(d / "dam" / run / "sh.nc", d / "dam2" / run / "sh.nc")) << run;
   // paired --sh-from: a directory of another SH case is not taken; a missing one is bad input.
   r = run("paired --out " + (d / "own").string() + " --sh-from " + (d / "dam" / "01_dam.height=0.04").string() + tiny +
           " --set dam.height=0.06 -v");

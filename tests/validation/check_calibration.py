@@ -7,6 +7,7 @@ and the smoke reduction of the sweep files.
 """
 import os
 import sys
+import time
 import tempfile
 
 
@@ -14,6 +15,42 @@ def expect(cond, msg):
     if not cond:
         print("FAIL:", msg)
         sys.exit(1)
+
+
+def check_slots_held(vc, d):
+    """campaign.slots_held on manifests as chuteflow sweep rewrites them."""
+    m = os.path.join(d, "held", "sweep_runs.toml")
+    os.makedirs(os.path.dirname(m), exist_ok=True)
+    expect(vc.slots_held(m, 2, 0.0) == 2, "slots_held: no manifest yet, every slot")
+
+    def write(*status):
+        with open(m, "w") as f:
+            f.write("".join(f'[[run]]\nname = "{k:02d}"\nstatus = "{s}"\n' for k, s in enumerate(status)))
+    write("done", "running", "not run")
+    expect(vc.slots_held(m, 2, 0.0) == 2, "slots_held: a run not started, every slot")
+    write("done", "done", "running")
+    expect(vc.slots_held(m, 2, 0.0) == 1, "slots_held: every run started, one running: one slot")
+    expect(vc.slots_held(m, 2, time.time() + 60) == 2, "slots_held: a manifest older than the step, every slot")
+    write("running", "running")
+    expect(vc.slots_held(m, 2, 0.0) == 2, "slots_held: two running, two slots")
+    write("done", "done", "done")
+    expect(vc.slots_held(m, 2, 0.0) == 1, "slots_held: all done (the summary follows), one slot")
+
+
+def check_chain(vc, d):
+    """campaign.Chain: commands one after another, the first failure ends it, terminate stops it."""
+    log = os.path.join(d, "chain.log")
+    mark = lambda n: ["/usr/bin/touch", os.path.join(d, n)]  # noqa: E731
+    c = vc.Chain([mark("a"), mark("b")], log)
+    expect(c.wait() == 0 and os.path.exists(os.path.join(d, "b")), "Chain: both commands, exit 0")
+    c = vc.Chain([["/bin/false"], mark("c")], log)
+    expect(c.wait() == 1 and not os.path.exists(os.path.join(d, "c")), "Chain: a failure ends it")
+    c = vc.Chain([["/bin/sleep", "30"], mark("e")], log)
+    expect(c.poll() is None, "Chain: running")
+    c.terminate()
+    expect(c.wait() != 0 and not os.path.exists(os.path.join(d, "e")), "Chain: terminate stops it, nothing after")
+    expect(vc.Chain([], log).poll() == 0, "Chain: nothing to run, done")
+    expect(open(log).read().count("$ ") == 4, "Chain: each command started is logged, only those")
 
 
 def main(src):
@@ -78,19 +115,27 @@ def main(src):
     # The order of starting (campaign.startable), on the full plan with two slots and made-up costs.
     steps = vc.plan(d, False)
     names = lambda sts: [st["name"] for st in sts]  # noqa: E731
-    cost = {"calibration": 9, "dams_45P2": 5, "stiffness": 6, "rolling_exponent": 2, "retarding_time": 3}
+    cost = {"calibration": 9, "dams_45P2": 5, "dams_45P2_sh": 5, "stiffness": 6, "rolling_exponent": 2,
+            "retarding_time": 3}
     every = {st["name"] for st in steps}
     # Nothing done: only the calibration can start, and only with both slots idle.
     expect(names(vc.startable(steps, set(), 2, 2, cost)) == ["calibration"], "the calibration starts first, alone")
     expect(vc.startable(steps, set(), 1, 2, cost) == [], "the calibration waits for every slot")
     expect(vc.slots_of(steps[0], 2) == 2 and vc.slots_of(steps[2], 2) == 1, "the calibration holds every slot")
-    # The calibration done: the two costliest ready steps; the closure waits for the dams sweep.
+    # The calibration running with a slot free (its last run started): the dams' SH, which needs no mu_r.
     rest = [st for st in steps if st["name"] != "calibration"]
+    expect(names(vc.startable(rest, set(), 1, 2, cost)) == ["dams_45P2_sh"], "the dams' SH beside the calibration")
+    # The calibration done: the two costliest ready steps; the dams sweep waits for its SH.
     first = names(vc.startable(rest, {"calibration"}, 2, 2, cost))
+    expect(first == ["stiffness", "dams_45P2_sh"], f"costliest first, the dams after their SH: {first}")
+    rest = [st for st in rest if st["name"] != "dams_45P2_sh"]
+    first = names(vc.startable(rest, {"calibration", "dams_45P2_sh"}, 2, 2, cost))
     expect(first == ["stiffness", "dams_45P2"], f"costliest first: {first}")
     expect(names(vc.startable(rest, {"calibration"}, 1, 2, cost)) == ["stiffness"], "one slot, one step")
     left = [st for st in rest if st["name"] not in ("stiffness", "dams_45P2", "case1_40P1_h80")]
     expect("closure_45P2_h80" not in names(vc.startable(left, {"calibration"}, 2, 2, cost)), "closure needs the dams")
+    check_slots_held(vc, d)
+    check_chain(vc, d)
     done = every - set(names(left))  # with the dams sweep
     expect(names(vc.startable(left, done, 3, 3, cost)) == ["retarding_time", "rolling_exponent", "closure_45P2_h80"],
            "closure once the dams sweep has finished, last (its DEM is reused)")

@@ -2,8 +2,9 @@
 keys, in which directory, and the calibration that freezes the rolling friction mu_r
 (`dem.rolling_friction`, the EPSD static rolling resistance; docs/retained-mass.md).
 
-Every step is a `chuteflow sweep` or `chuteflow paired` run; both reuse finished outputs by the
-resolved case stored in them, so running the campaign again redoes only what is missing.
+Every step is a `chuteflow sweep` or `chuteflow paired` run, or the `chuteflow sh` runs of a
+sweep's SH cases ahead of it; they reuse finished outputs by the resolved case stored in them, so
+running the campaign again redoes only what is missing.
 """
 import math
 import os
@@ -46,12 +47,13 @@ P1, P2 = 0.65, 0.81
 
 
 def plan(out, smoke):
-    """The steps in the order of the document. Each: name, kind (sweep/paired), source file, dir,
-    overrides, `seed` (where finished DEM outputs may be taken from), `sh_from` (a sweep whose
-    finished SH its runs may take, or its first records when it ran further), `dem_from` (the
-    calibration, whose chosen run's DEM the runs of that DEM case take to their end time),
-    `closure` (paired --closure) and `alone` (runs with every slot; scripts/validate-paper starts
-    the others as their needs finish, two at once on two cores: campaign.startable)."""
+    """The steps in the order of the document. Each: name, kind (sweep/paired, or sh: the SH of
+    each run of a sweep file, sh_argvs), source file, dir, overrides, `seed` (where finished DEM
+    outputs may be taken from), `sh_from` (a step whose finished SH its runs may take, or its
+    first records when it ran further), `after` (steps that must have finished first),
+    `dem_from` (the calibration, whose chosen run's DEM the runs of that DEM case take to their
+    end time), `closure` (paired --closure) and `alone` (runs with every slot; scripts/validate-paper
+    starts the others as their needs finish, two at once on two cores: campaign.startable)."""
     mode = SMOKE if smoke else FULL
     c = mode["common"]
     main = [f"output.end_time={mode['end_main']}"] + c
@@ -62,12 +64,17 @@ def plan(out, smoke):
     # sh.obstacle = "topography" names the same treatment (docs/savage-hutter.md), so the
     # campaign runs each case once, with the default.
     return [
-        # Every other step waits for the calibration's mu_r: it runs alone, with every slot.
+        # Every other step but the dams' SH waits for the calibration's mu_r: it starts alone, with
+        # every slot, and frees them as its last runs start (slots_held).
         dict(name="calibration", kind="sweep", src=sw("calibration_40P1.toml"), frozen=False, alone=True,
              set=main + [stations(P1)]),
         dict(name="case1_40P1_h80", kind="paired", src=os.path.join(CASES, "chiou40_P1_h80.toml"), frozen=True,
              set=main + [stations(P1)], seed="calibration", closure=not smoke),
-        dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=dams + [stations(P2)]),
+        # The dams' SH need no mu_r: they run as soon as a slot is free, which is while the
+        # calibration's last run has a core to itself (slots_held), and the dams sweep takes them.
+        dict(name="dams_45P2_sh", kind="sh", src=sw("dam_height_45P2.toml"), frozen=False, set=dams + [stations(P2)]),
+        dict(name="dams_45P2", kind="sweep", src=sw("dam_height_45P2.toml"), frozen=True, set=dams + [stations(P2)],
+             sh_from="dams_45P2_sh", after=["dams_45P2_sh"]),
         # The closure fitted to the DEM at 45 degrees (docs/closure.md); the smoke runs are too small to fit.
         # Its DEM is the dams sweep's 80 mm run (the same case), reused through the seed.
         *([dict(name="closure_45P2_h80", kind="paired", src=os.path.join(CASES, "chiou45_P2_h80.toml"), frozen=True,
@@ -231,14 +238,39 @@ def link_outputs(src_dir, dest_dir, names=("settled.nc", "dem.nc")):
                 shutil.copy2(s, d)
 
 
-def sh_source(out, step):
-    """A run directory of the sweep `step` names in `sh_from` that holds an sh.nc, or None;
-    chuteflow sweep --sh-from takes it only for runs of its SH case, finished."""
+def sh_sources(out, step):
+    """The run directories of the step `step` names in `sh_from` that hold an sh.nc; chuteflow
+    sweep --sh-from (once for each) gives each run the first that holds its SH case, finished."""
     d = os.path.join(out, step.get("sh_from") or "")
     if not step.get("sh_from") or not os.path.isdir(d):
-        return None
-    runs = sorted(e for e in os.listdir(d) if os.path.isfile(os.path.join(d, e, "sh.nc")))
-    return os.path.join(d, runs[0]) if runs else None
+        return []
+    return [os.path.join(d, e) for e in sorted(os.listdir(d)) if os.path.isfile(os.path.join(d, e, "sh.nc"))]
+
+
+def sh_run_dir(overrides, k):
+    """The directory name of a sweep run's SH ahead of it: its number and swept values."""
+    return f"{k + 1:02d}_" + "_".join(overrides) if overrides else f"{k + 1:02d}"
+
+
+def sh_argvs(exe, step, sweep_file, out_dir):
+    """`chuteflow sh` of each run of a kind "sh" step's sweep file, into out_dir/<sh_run_dir>,
+    one thread each; a run whose sh.nc is complete is left out (sweep --sh-from checks its case)."""
+    from netCDF4 import Dataset
+    base, runs = sweep_runs(sweep_file)
+    argvs = []
+    for k, ov in enumerate(runs):
+        d = os.path.join(out_dir, sh_run_dir(ov, k))
+        try:
+            with Dataset(os.path.join(d, "sh.nc")) as ds:
+                if ds.getncattr("status") == "complete":
+                    continue
+        except (OSError, AttributeError):
+            pass
+        argv = [exe, "sh", base, "--out", d, "-q"]
+        for o in step["set"] + ov + ["sh.threads=1"]:
+            argv += ["--set", o]
+        argvs.append(argv)
+    return argvs
 
 
 def dem_source(out, step, frozen):
@@ -253,20 +285,40 @@ def dem_source(out, step, frozen):
 
 def needs(step):
     """The steps that must have finished before `step` starts: the calibration for a step with
-    the frozen mu_r, and the step it takes its DEM from."""
-    return ({"calibration"} if step["frozen"] else set()) | ({step["seed"]} if step.get("seed") else set())
+    the frozen mu_r, the step it takes its DEM from, and those it names in `after`."""
+    return (({"calibration"} if step["frozen"] else set()) | ({step["seed"]} if step.get("seed") else set())
+            | set(step.get("after", ())))
 
 
 def slots_of(step, total):
-    """Slots (DEM runs at once) a step holds: all of them for a step marked `alone` (the
+    """Slots (DEM runs at once) a step is given: all of them for a step marked `alone` (the
     calibration, which every other step waits for), else one (one DEM run at a time)."""
     return total if step.get("alone") else 1
+
+
+def slots_held(manifest, slots, since):
+    """The slots a running sweep step given `slots` still holds: all of them until its manifest
+    (DIR/sweep_runs.toml, which chuteflow sweep rewrites as its runs start and end) shows every
+    run started, then one per run still running, at least one (the sweep's summary follows its
+    last run). A manifest older than `since` (the step's start, time.time()) is a previous
+    invocation's: all."""
+    try:
+        if os.path.getmtime(manifest) < since:
+            return slots
+        with open(manifest, "rb") as f:
+            status = [r.get("status", "") for r in tomllib.load(f).get("run", [])]
+    except (OSError, tomllib.TOMLDecodeError):
+        return slots
+    if not status or "not run" in status:
+        return slots
+    return max(1, min(slots, status.count("running")))
 
 
 def startable(pending, finished, free, total, cost):
     """The pending steps to start now, in order, with `free` of `total` slots idle: those whose
     needs have finished, the costliest first (`cost`: name -> DEM particle-steps), each in one
-    slot; a ready step marked `alone` only when every slot is idle, and nothing beside it."""
+    slot; a ready step marked `alone` only when every slot is idle, and nothing beside it at its
+    start (later in the slots it frees, slots_held)."""
     ready = sorted((st for st in pending if needs(st) <= finished), key=lambda st: -cost.get(st["name"], 0))
     alone = [st for st in ready if st.get("alone")]
     if alone:
@@ -274,13 +326,49 @@ def startable(pending, finished, free, total, cost):
     return ready[:max(free, 0)]
 
 
-def start_command(argv, log_path):
-    """Start argv with its output appended to log_path; (process, start time)."""
+class Chain:
+    """Commands run one after another, each's output appended to one log, the first that fails
+    ending the chain; polled like a subprocess.Popen (poll, terminate, wait, returncode)."""
+
+    def __init__(self, argvs, log_path):
+        self.argvs, self.log_path, self.p = list(argvs), log_path, None
+        self.returncode = None if self.argvs else 0
+        if self.argvs:
+            self._start()
+
+    def _start(self):
+        with open(self.log_path, "a") as log:
+            log.write("$ " + " ".join(self.argvs[0]) + "\n")
+            log.flush()
+            self.p = subprocess.Popen(self.argvs.pop(0), stdout=log, stderr=subprocess.STDOUT)
+
+    def poll(self):
+        while self.returncode is None:
+            rc = self.p.poll()
+            if rc is None:
+                return None
+            if rc != 0 or not self.argvs:
+                self.returncode = rc
+            else:
+                self._start()
+        return self.returncode
+
+    def terminate(self):
+        self.argvs = []  # none after the one running
+        if self.returncode is None:
+            self.p.terminate()
+
+    def wait(self):
+        while self.poll() is None:
+            self.p.wait()
+        return self.returncode
+
+
+def start_command(argvs, log_path):
+    """Start the commands argvs one after another, their output appended to log_path; (Chain,
+    start time)."""
     os.makedirs(os.path.dirname(log_path), exist_ok=True)
-    with open(log_path, "a") as log:
-        log.write("$ " + " ".join(argv) + "\n")
-        log.flush()
-        return subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT), time.monotonic()
+    return Chain(argvs, log_path), time.monotonic()
 
 
 def check_info(exe, case, overrides):
@@ -296,6 +384,8 @@ def check_info(exe, case, overrides):
 def dem_runs(step, frozen, sweep_file):
     """(case file, overrides) of each DEM the step needs."""
     fz = frozen_overrides(frozen) if (step["frozen"] and frozen) else []
+    if step["kind"] == "sh":
+        return []
     if step["kind"] == "paired":
         return [(step["src"], step["set"] + fz)]
     base, runs = sweep_runs(sweep_file)
@@ -308,6 +398,10 @@ def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
     step whose DEM is reused), the order in which steps are started."""
     total, cost = 0, {}
     for st in steps:
+        if st["kind"] == "sh":
+            ahead = [o["name"] for o in steps if st["name"] in o.get("after", ())]
+            echo(f"  {st['name']:28s} no DEM: the SH of each run of {', '.join(ahead) or 'its sweep'}, ahead of it")
+            continue
         runs = dem_runs(st, frozen or {"rolling_friction": 0.2},
                         sweep_files.get(st["name"], st["src"]))
         sub = 0
@@ -326,6 +420,9 @@ def estimate(exe, steps, sweep_files, frozen, echo, settle_time=0.23):
         if not st.get("seed_values"):
             total += sub
         cost[st["name"]] = 0 if st.get("seed") else sub
+    for st in steps:  # a step ahead of others is started as early as the costliest of them
+        if st["kind"] == "sh":
+            cost[st["name"]] = max([cost.get(o["name"], 0) for o in steps if st["name"] in o.get("after", ())] + [0])
     return total, cost
 
 
