@@ -169,7 +169,7 @@ int sweep_run(const Sweep& s, const fs::path& dir, const std::vector<std::string
       stopped = true;
       terminate_children(running);
     }
-    while (!stopped && next < todo.size() && static_cast<int>(running.size()) < sl.jobs) {
+    while (more_to_start() && static_cast<int>(running.size()) < sl.jobs) {
       const std::size_t i = todo[next];
       const SweepRun& run = s.runs[i];
       // Its SH: the first run of its SH case's, or the first --sh-from that holds that case's SH.
