@@ -86,6 +86,9 @@ inline constexpr std::string_view att_stop_time = "stop_time", att_stop_reason =
                                   stop_at_rest = "at_rest", stop_end_time = "end_time",
                                   stop_interrupted = "interrupted";
 
+// Global attribute of sh.nc and of the DEM's state files: the wall time the run spent, s.
+inline constexpr std::string_view att_wall_time = "wall_time";
+
 // Tag of the Writer that continues an existing file.
 struct Append {};
 

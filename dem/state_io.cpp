@@ -107,7 +107,7 @@ void write_state(const std::filesystem::path& path, const Case& c, const System&
   w.att("removed", static_cast<long long>(s.removed));
   w.att("cap_lift", s.walls.cap_lift);
   w.att("record", static_cast<long long>(info.record));
-  w.att("wall_time", info.wall_time);
+  w.att(nc::att_wall_time, info.wall_time);
   w.att("state_key", info.key);
   w.att("note", info.note);
   w.att("rest_peak_kinetic_energy", info.rest_peak);
@@ -228,7 +228,7 @@ StateInfo read_state(const std::filesystem::path& path, System& s) {
   StateInfo info;
   info.key = r.att_text("state_key");
   info.record = static_cast<long>(r.att_double("record"));
-  info.wall_time = r.att_double("wall_time");
+  info.wall_time = r.att_double(nc::att_wall_time);
   info.note = r.att_text("note");
   if (r.has_att("rest_peak_kinetic_energy")) info.rest_peak = r.att_double("rest_peak_kinetic_energy");
   if (r.has_att("rest_since")) info.rest_since = r.att_double("rest_since");

@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -23,6 +24,7 @@ void check_finite(const Solver& S) {
 }  // namespace
 
 bool run(const Case& c, const Settings& s, const RunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
   if (s.threads > 0) omp_set_num_threads(static_cast<int>(s.threads));
   Solver S = make_solver(c, s);
   const double cells = static_cast<double>(S.model.grid.ns() * S.model.grid.ny());
@@ -55,6 +57,7 @@ bool run(const Case& c, const Settings& s, const RunOptions& o) {
   out->file.att(nc::att_stop_reason, o.should_stop() ? nc::stop_interrupted
                                      : at_rest       ? nc::stop_at_rest
                                                      : nc::stop_end_time);
+  out->file.att(nc::att_wall_time, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
   out->file.commit(o.should_stop() ? nc::status_interrupted : nc::status_complete);
   if (at_rest) o.log.info("sh: at rest at t = {:.4g} s (since t = {:.4g} s; output.stop_at_rest)", S.t, hold.since);
   const double rho = S.model.p.bulk_density;

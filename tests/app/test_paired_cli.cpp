@@ -96,6 +96,8 @@ TEST(PairedCli, RunsThatEndAtRestBeforeTheEndTimeAreFinished) {
     EXPECT_EQ(nc.att_text(cf::nc::att_stop_reason), cf::nc::stop_at_rest) << f;
     EXPECT_LT(nc.att_double(cf::nc::att_stop_time), 1.0) << f;
   }
+  // sh.nc holds the wall time its run spent (docs/savage-hutter.md).
+  EXPECT_GT(cf::nc::Reader(d / "sh.nc").att_double(cf::nc::att_wall_time), 0.0);
   // Finished: the same command reuses both.
   r = run("paired --out " + d.string() + args);
   ASSERT_EQ(r.code, 0) << r.out;
@@ -230,10 +232,11 @@ TEST(PairedCli, ARunTakesTheFirstRecordsOfALongerRunOfItsDemAndShCases) {
   EXPECT_NE(r.out.find("dem: taking the first"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("sh: taking the first"), std::string::npos) << r.out;
   // Apart from what the runs' own clocks and thread counts wrote: the history, dem.nc's `release`
-  // (the settling's wall time) and sh.nc's `case` (the SH child's has the paired run's thread
-  // split, sh.threads, a key without effect that the stamps ignore).
+  // (the settling's wall time), sh.nc's `wall_time` and `case` (the SH child's has the paired
+  // run's thread split, sh.threads, a key without effect that the stamps ignore).
   for (const auto& [f, own] : {std::pair{"dem.nc", "release"}, std::pair{"sh.nc", "case"}}) {
-    EXPECT_EQ(cf::test::first_difference(d / "direct" / f, d / "cut" / f, {"history", own}), "") << f;
+    EXPECT_EQ(cf::test::first_difference(d / "direct" / f, d / "cut" / f, {"history", own, cf::nc::att_wall_time}), "")
+        << f;
     EXPECT_LT(cf::nc::Reader(d / "cut" / f).dim("time"), cf::nc::Reader(d / "long" / f).dim("time")) << f;
   }
   EXPECT_NE(dem_times(d / "cut").find("taken_from = \"../long\""), std::string::npos);
@@ -267,7 +270,10 @@ TEST(PairedCli, ARunTakesTheFirstRecordsOfALongerRunOfItsDemAndShCases) {
           (d / "long").string());
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* k : {"01_dem.normal_stiffness=1200.0", "02_dem.normal_stiffness=2400.0"})
-    EXPECT_EQ(cf::test::first_difference(d / "direct" / "sh.nc", d / "ks" / k / "sh.nc", {"history", "case"}), "") << k;
+    EXPECT_EQ(cf::test::first_difference(d / "direct" / "sh.nc", d / "ks" / k / "sh.nc",
+                                         {"history", "case", cf::nc::att_wall_time}),
+              "")
+        << k;
   EXPECT_NE(part_times(d / "ks" / "01_dem.normal_stiffness=1200.0", "sh").find("taken_from = \"../../long\""),
             std::string::npos);
   r = run("paired --out " + (d / "none").string() + tiny + " --dem-from " + (d / "absent").string());

@@ -259,4 +259,19 @@ def section6(c):
     total = sum(r[8] for r in rows if math.isfinite(r[8]))
     L += ["", f"Sum of the DEM wall times over the campaign's runs (reused ones counted once): {total / 3600:.2f} h.",
           ""]
+    sh_only = sh_only_seconds(c)
+    if sh_only:
+        L += [f"SH runs of their own (`chuteflow sh`, taken by the paired runs above as \"shared\"): "
+              + ", ".join(f"{d} {N(w, 3)} s" for d, w in sh_only) + ".", ""]
     return L
+
+
+def sh_only_seconds(c):
+    """(directory, wall time) of each `chuteflow sh` run of the campaign: an sh.nc alone (no DEM,
+    comparison or run_times.toml beside it: a paired run's closure/ has its compare.nc and its time
+    in the paired run's), its time from the file (measure.file_wall_seconds)."""
+    out = []
+    for root, dirs, files in os.walk(c.out):
+        if "sh.nc" in files and not {"dem.nc", "compare.nc", "run_times.toml"} & set(files):
+            out.append((os.path.relpath(root, c.out), vm.file_wall_seconds(root, "sh")))
+    return sorted(out)

@@ -261,10 +261,20 @@ def attr(r, name, f="compare"):
     return float(ds.getncattr(name)) if name in ds.ncattrs() else NAN
 
 
+def file_wall_seconds(d, part):
+    """The wall time a run wrote into its own file (the global attribute `wall_time` of sh.nc:
+    a `chuteflow sh` run, which writes no run_times.toml), NaN without one."""
+    def read():
+        ds = run(d).ds(part)
+        return float(ds.getncattr("wall_time")) if "wall_time" in ds.ncattrs() else NAN
+    return safe(read)
+
+
 def wall_seconds(d):
     """Wall time of each part (run_times.toml); a part reused from a seeded directory
     (seeded_from.txt, written by scripts/validate-paper) or taken from a sibling run (its
-    `taken_from`, chuteflow paired --sh-from or --dem-from) takes that directory's time."""
+    `taken_from`, chuteflow paired --sh-from or --dem-from) takes that directory's time, or the
+    time its file holds where that directory has no run_times.toml (file_wall_seconds)."""
     r = run(d)
     out = {}
     for k, v in r.times_file.items():
@@ -273,6 +283,8 @@ def wall_seconds(d):
         src = os.path.join(d, v["taken_from"]) if v.get("taken_from") else None
         if src and os.path.isdir(src) and os.path.abspath(src) != os.path.abspath(d):
             out[k] = wall_seconds(src).get(k, NAN)
+            if not math.isfinite(out[k]) and k in ("dem", "sh"):
+                out[k] = file_wall_seconds(src, k)
         else:
             out[k] = float(v.get("wall_seconds", NAN))
     seed = os.path.join(d, "seeded_from.txt")
