@@ -15,3 +15,15 @@ add_executable(bench_dem_plane dem_plane_bench.cpp)
 target_link_libraries(bench_dem_plane PRIVATE chuteflow_app)
 add_executable(bench_dem_box dem_box_bench.cpp)
 target_link_libraries(bench_dem_box PRIVATE chuteflow_app)
+
+# Each benchmark once with tiny arguments, so that one that no longer runs fails the tests
+# (label bench; it checks the exit code only, never a time).
+add_test(NAME bench_smoke
+         COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=1 sh -c
+                 "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT; \
+                  $<TARGET_FILE:bench_sh> 0.02 noc; \
+                  $<TARGET_FILE:bench_dem> 500 20 1; \
+                  $<TARGET_FILE:bench_dem_box> 1 20 10 0 0 0 1 500; \
+                  $<TARGET_FILE:bench_dem_plane> prepare $d 500 && $<TARGET_FILE:bench_dem_plane> run $d 20 1; \
+                  $<TARGET_FILE:bench_compare> $d/compare --records 3")
+set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 300)

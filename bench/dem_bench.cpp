@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   s.walls.cap = true;
   s.walls.side_walls = true;
   s.walls.remove_at_end = false;
-  build_neighbours(s.p, s.nl);
+  build_neighbours(s);  // the pairs and which walls each particle is near (dem/neighbours.hpp)
   compute_forces(s);
   measure(s, steps / 4);  // the first violent steps
   const long builds0 = s.nl.builds;

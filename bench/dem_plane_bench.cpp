@@ -1,7 +1,8 @@
 // The chuteflow side of bench/compare_lammps.sh: the default case's released cap on a 40 degree
 // incline plane with the dam block, the same state and parameters as the LAMMPS run.
 //
-//   bench_dem_plane prepare DIR          settle the default case's cap (cached in DIR/settled.data,
+//   bench_dem_plane prepare DIR [particles = 0: the case's]
+//                                        settle the default case's cap (cached in DIR/settled.data,
 //                                        a LAMMPS data file in the chute frame (s, y, n)) and
 //                                        write DIR/params.lmp, the LAMMPS parameters mapped from ours
 //   bench_dem_plane run DIR [steps = 2000] [threads = 0: all] [skin = dem.neighbour_skin, m]
@@ -191,8 +192,10 @@ void write_params(const fs::path& file, const app::FullCase& fc, const Settled& 
       m.particle.friction, m.wall.friction, eta, gn, 0.5 * mbar, gn_w, eta_wall, eta_s, gt, gt_w);
 }
 
-int prepare(const fs::path& dir) {
-  const app::FullCase fc = app::load_case("", {});
+int prepare(const fs::path& dir, long particles) {
+  std::vector<std::string> sets;
+  if (particles > 0) sets.push_back(fmt::format("release.particles={}", particles));
+  const app::FullCase fc = app::load_case("", sets);
   const std::string key = stamp(settled_key(fc.base));
   fs::create_directories(dir);
   const fs::path data = dir / "settled.data";
@@ -276,14 +279,15 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines as they come when piped
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
-    if (mode == "prepare" && argc == 3) return prepare(argv[2]);
+    if (mode == "prepare" && (argc == 3 || argc == 4)) return prepare(argv[2], argc == 4 ? std::atol(argv[3]) : 0);
     if (mode == "run" && argc >= 3)
       return run(argv[2], argc > 3 ? std::atol(argv[3]) : 2000, argc > 4 ? std::atoi(argv[4]) : 0,
                  argc > 5 ? std::atof(argv[5]) : 0.0, argc > 6 ? std::atol(argv[6]) : 0,
                  argc > 7 ? std::atol(argv[7]) : -1, argc > 8 ? argv[8] : "none");
-    fmt::print(stderr,
-               "usage: bench_dem_plane prepare DIR | run DIR [steps] [threads] [skin_m] [tile] [prefetch_from] "
-               "[rolling_resistance]\n");
+    fmt::print(
+        stderr,
+        "usage: bench_dem_plane prepare DIR [particles] | run DIR [steps] [threads] [skin_m] [tile] [prefetch_from] "
+        "[rolling_resistance]\n");
     return 2;
   } catch (const InputError& e) {
     fmt::print(stderr, "bench_dem_plane: {}\n", e.what());

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "compare/coarse_grain.hpp"
@@ -212,10 +214,12 @@ void run(const std::filesystem::path& dem_nc, const std::filesystem::path& sh_nc
       "  phases: read dem.nc {:.1f} s, coarse-grain {:.1f} s, read sh.nc {:.1f} s, compare {:.1f} s, write "
       "{:.1f} s",
       phases.read_dem, phases.coarse_grain, phases.read_sh, phases.compare, phases.write);
+  const std::string p99 = std::isfinite(m.runout_dem_p99) ? fmt::format("{:.3f} m", m.runout_dem_p99)
+                                                          : std::string("none, no particle at rest");
   o.log.info(
-      "  run-out dem {:.3f} m (99th percentile at rest: {:.3f} m, {:.3g} kg left the chute), sh {:.3f} m; "
+      "  run-out dem {:.3f} m (99th percentile at rest: {}, {:.3g} kg left the chute), sh {:.3f} m; "
       "deposit overlap (Jaccard) {:.3f}",
-      m.runout_dem, m.runout_dem_p99, m.mass_left_chute_dem, m.runout_sh, m.jaccard);
+      m.runout_dem, p99, m.mass_left_chute_dem, m.runout_sh, m.jaccard);
 }
 
 }  // namespace cf::compare
