@@ -462,6 +462,8 @@ ATTRIBUTE_INFO = {
     "time_step": ("s", "time step of the solver"),
     "particle_count": ("1", "number of DEM particles released"),
     "bulk_density": ("kg/m³", "density × bulk_solid_fraction: the mass per volume of the SH depth"),
+    "stop_time": ("s", "time of the run's last step (at rest, at output.end_time or interrupted: stop_reason)"),
+    "wall_time": ("s", "wall time the run that computed the file spent"),
 }
 GROUPS = [("dem", "DEM"), ("sh", "Savage–Hutter"), ("compare", "Comparison of the two")]
 
