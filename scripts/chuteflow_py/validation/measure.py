@@ -264,10 +264,7 @@ def attr(r, name, f="compare"):
 def file_wall_seconds(d, part):
     """The wall time a run wrote into its own file (the global attribute `wall_time` of sh.nc:
     a `chuteflow sh` run, which writes no run_times.toml), NaN without one."""
-    def read():
-        ds = run(d).ds(part)
-        return float(ds.getncattr("wall_time")) if "wall_time" in ds.ncattrs() else NAN
-    return safe(read)
+    return safe(attr, run(d), "wall_time", part)
 
 
 def wall_seconds(d):
@@ -283,7 +280,7 @@ def wall_seconds(d):
         src = os.path.join(d, v["taken_from"]) if v.get("taken_from") else None
         if src and os.path.isdir(src) and os.path.abspath(src) != os.path.abspath(d):
             out[k] = wall_seconds(src).get(k, NAN)
-            if not math.isfinite(out[k]) and k in ("dem", "sh"):
+            if not math.isfinite(out[k]):
                 out[k] = file_wall_seconds(src, k)
         else:
             out[k] = float(v.get("wall_seconds", NAN))
